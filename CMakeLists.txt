@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.18)
+project(gcd VERSION 0.1.0 LANGUAGES CXX)
+
+# gcd: implicit granular contact dynamics (Krabbenhoft et al. 2012) for YADE.
+# Everything comes from Debian packages; nothing is downloaded at build time.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GCD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GCD_BUILD_BENCH "Build bench/gcd-bench" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# CGAL's GMPXX support declares ::gcd(), which clashes with our namespace gcd: use CGAL's own GMP wrappers.
+set(CGAL_WITH_GMPXX OFF CACHE BOOL "Use CGAL with GMPXX" FORCE)
+find_package(CGAL REQUIRED)
+
+# SuiteSparse 5.x on Debian ships no CMake config for CHOLMOD: find it by hand.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+add_library(gcd_cholmod INTERFACE)
+target_include_directories(gcd_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(gcd_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+endif()
+
+add_subdirectory(pkg)
+
+if(GCD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GCD_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

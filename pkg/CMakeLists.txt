@@ -1,0 +1,15 @@
+# gcd_core: the pure C++ core (no YADE, no Python).
+add_library(gcd_core STATIC
+  ContactDynamics.cpp
+  assembly/StepAssembler.cpp
+  contact/PotentialContacts.cpp
+  scene/Validation.cpp
+  solver/CholmodSolver.cpp
+  solver/DenseSolver.cpp
+  solver/InteriorPointSolver.cpp
+  solver/QpProblem.cpp
+  solver/SolverSettings.cpp
+  util/Packing.cpp
+)
+target_include_directories(gcd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gcd_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL gcd_cholmod)

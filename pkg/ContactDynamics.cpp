@@ -1,0 +1,166 @@
+#include "ContactDynamics.hpp"
+
+#include "assembly/StepAssembler.hpp"
+#include "scene/Validation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+namespace gcd {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+const char* toString(ContactState state) {
+  switch (state) {
+    case ContactState::Open: return "open";
+    case ContactState::Sticking: return "sticking";
+    case ContactState::Sliding: return "sliding";
+  }
+  return "unknown";
+}
+
+ContactDynamics::ContactDynamics(const StepSettings& settings) { setSettings(settings); }
+
+void ContactDynamics::setSettings(const StepSettings& settings) {
+  validateSettings(settings);
+  const SolverSettings& a = settings.solver;
+  const SolverSettings* b = solver_ ? &solver_->settings() : nullptr;
+  const bool same = b && a.tolerance == b->tolerance && a.maxIterations == b->maxIterations &&
+                    a.stepFraction == b->stepFraction && a.regularization == b->regularization &&
+                    a.predictorCorrector == b->predictorCorrector && a.divergenceBound == b->divergenceBound &&
+                    a.dense == b->dense;
+  if (!same) solver_ = std::make_unique<InteriorPointSolver>(settings.solver);
+  settings_ = settings;
+}
+
+StepResult ContactDynamics::step(const Scene& scene) {
+  const auto t0 = Clock::now();
+  const StepSettings& s = settings_;
+  validateScene(scene);
+  StepResult result;
+
+  const auto tc = Clock::now();
+  finder_.find(scene, stepReach(scene, s), s.contacts.triangulation, contacts_);
+  validateOverlaps(scene, contacts_);
+  result.contactSeconds = secondsSince(tc);
+  result.nonEdgePairs = finder_.nonEdgePairs();
+
+  const auto ta = Clock::now();
+  StepAssembly as;
+  assembleStep(scene, s, contacts_, as, problem_);
+  result.assemblySeconds = secondsSince(ta);
+  result.lengthScale = as.lengthScale;
+  result.forceScale = as.forceScale;
+
+  result.solve = solver_->solve(problem_, solution_);
+  const bool solved = result.solved();
+  const Eigen::VectorXd& y = solution_.y;
+  const Eigen::VectorXd& lambda = solution_.lambda;
+
+  // Contacts: p = lambda+ + lambda-, q = mu (lambda+ - lambda-) (FORMULATION.md), kinematics of eq. (33).
+  double pMax = 0.0;
+  for (size_t c = 0; c < contacts_.size(); ++c) {
+    const int b = as.block[c];
+    if (b < 0) continue;
+    const int r = problem_.rowStart[b];
+    const int nrows = problem_.rowStart[b + 1] - r;
+    pMax = std::max(pMax, lambda[r] + (nrows == 2 ? lambda[r + 1] : 0.0));
+  }
+  const double activeBelow = 100.0 * s.solver.tolerance * std::max(1.0, pMax);  // scaled
+  result.contacts.resize(contacts_.size());
+  result.potentialContacts = static_cast<int>(contacts_.size());
+  for (size_t c = 0; c < contacts_.size(); ++c) {
+    const PotentialContact& pc = contacts_[c];
+    ContactResult& out = result.contacts[c];
+    out.indexA = pc.i;
+    out.a = scene.discs[pc.i].id;
+    out.wall = pc.wall >= 0;
+    out.indexB = out.wall ? pc.wall : pc.j;
+    out.b = out.wall ? scene.walls[pc.wall].id : scene.discs[pc.j].id;
+    out.normal = pc.normal;
+    out.gap = pc.gap;
+    out.mu = as.mu[c];
+    const int b = as.block[c];
+    if (!solved || b < 0) continue;
+    const int r = problem_.rowStart[b];
+    const int nrows = problem_.rowStart[b + 1] - r;
+    const double lp = lambda[r], lm = nrows == 2 ? lambda[r + 1] : 0.0;
+    const double pScaled = lp + lm;
+    out.p = as.forceScale * pScaled;
+    out.q = nrows == 2 ? as.forceScale * out.mu * (lp - lm) : 0.0;
+    const ContactJacobian J = contactJacobian(scene, pc, as);
+    const std::array<double, 3> di = discDisplacement(as, pc.i, y);
+    std::array<double, 3> dj{0.0, 0.0, 0.0};
+    if (!out.wall) dj = discDisplacement(as, pc.j, y);
+    out.closing = J.cN;
+    out.slip = J.cT;
+    for (int k = 0; k < J.ndofs; ++k) {
+      const double d = k < 3 ? di[k] : dj[k - 3];
+      out.closing += J.BN[k] * d;
+      out.slip += J.BT[k] * d;
+    }
+    if (pScaled <= activeBelow) {
+      out.state = ContactState::Open;
+    } else {
+      ++result.activeContacts;
+      const bool inside = nrows == 2 && std::min(lp, lm) > 1e-4 * pScaled;
+      out.state = inside ? ContactState::Sticking : ContactState::Sliding;
+    }
+  }
+
+  if (solved) {
+    // New state, eq. (4): v = (dx/dt - (1 - theta) v0) / theta for unknown DOFs (static: v = dx/dt);
+    // prescribed DOFs keep their velocity; rotations locked by the model end with zero spin.
+    const int nd = static_cast<int>(scene.discs.size());
+    result.discs.resize(nd);
+    const bool dynamic = s.mode == StepMode::Dynamic;
+    for (int i = 0; i < nd; ++i) {
+      const Disc& d = scene.discs[i];
+      const std::array<double, 3> dx = discDisplacement(as, i, y);
+      DiscState& o = result.discs[i];
+      o.pos = d.pos + Vec2(dx[0], dx[1]);
+      o.angle = d.angle + dx[2];
+      for (int k = 0; k < 3; ++k) {
+        const double v0 = k < 2 ? d.vel[k] : d.angVel;
+        double v = v0;
+        if (as.unknown[i][k] >= 0)
+          v = dynamic ? (dx[k] / s.dt - (1.0 - s.theta) * v0) / s.theta : dx[k] / s.dt;
+        else if (k == 2 && (d.blocked & kDofRot) == 0)
+          v = 0.0;  // ContactModel::RotationsLocked
+        if (k < 2)
+          o.vel[k] = v;
+        else
+          o.angVel = v;
+      }
+    }
+  }
+  result.wallPoints.resize(scene.walls.size());
+  for (size_t w = 0; w < scene.walls.size(); ++w)
+    result.wallPoints[w] = scene.walls[w].point + (solved ? as.wallDisplacement[w] : Vec2::Zero().eval());
+  result.stepSeconds = secondsSince(t0);
+  return result;
+}
+
+void ContactDynamics::apply(const StepResult& result, Scene& scene) {
+  if (!result.solved()) throw std::logic_error("ContactDynamics::apply: the step is not solved");
+  if (result.discs.size() != scene.discs.size() || result.wallPoints.size() != scene.walls.size())
+    throw std::logic_error("ContactDynamics::apply: result does not match the scene");
+  for (size_t i = 0; i < scene.discs.size(); ++i) {
+    Disc& d = scene.discs[i];
+    const DiscState& o = result.discs[i];
+    d.pos = o.pos;
+    d.angle = o.angle;
+    d.vel = o.vel;
+    d.angVel = o.angVel;
+  }
+  for (size_t w = 0; w < scene.walls.size(); ++w) scene.walls[w].point = result.wallPoints[w];
+}
+
+}  // namespace gcd

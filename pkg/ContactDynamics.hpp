@@ -1,0 +1,47 @@
+// One implicit granular-contact-dynamics step for discs (Krabbenhoft et al. 2012, sections 2-3):
+// validate -> potential contacts -> assemble the QP (33) -> primal-dual interior point -> new state.
+//
+// The object keeps workspaces and the symbolic factorisation between steps (reused while the contact
+// pattern is unchanged), never scene state: the same input gives bit-identical output.
+#pragma once
+
+#include "StepResult.hpp"
+#include "StepSettings.hpp"
+#include "contact/PotentialContacts.hpp"
+#include "scene/Scene.hpp"
+#include "solver/InteriorPointSolver.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace gcd {
+
+class ContactDynamics {
+ public:
+  /// @throws InputError if a setting is outside its range.
+  explicit ContactDynamics(const StepSettings& settings);
+
+  /// Computes one step from `scene`, which is not modified.
+  /// @throws InputError for bad input (naming the disc or wall, the parameter and its range).
+  /// A solve that does not converge is not an exception: see result.solve.status; result.discs is then
+  /// empty and nothing should be applied.
+  StepResult step(const Scene& scene);
+
+  /// Writes a solved result's new state into `scene` (positions, angles, velocities, wall points).
+  /// @throws std::logic_error if the result is not solved or does not match the scene.
+  static void apply(const StepResult& result, Scene& scene);
+
+  const StepSettings& settings() const { return settings_; }
+  /// @throws InputError if a setting is outside its range.
+  void setSettings(const StepSettings& settings);
+
+ private:
+  StepSettings settings_;
+  std::unique_ptr<InteriorPointSolver> solver_;
+  PotentialContactFinder finder_;
+  std::vector<PotentialContact> contacts_;
+  QpProblem problem_;
+  QpSolution solution_;
+};
+
+}  // namespace gcd

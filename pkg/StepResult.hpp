@@ -1,0 +1,60 @@
+// Output of one step: the new state (eq. 4), the contacts with their forces, and the solver's statistics.
+#pragma once
+
+#include "scene/Scene.hpp"
+#include "solver/SolverStatus.hpp"
+
+#include <vector>
+
+namespace gcd {
+
+enum class ContactState {
+  Open,      ///< no force
+  Sticking,  ///< force strictly inside the friction cone (no slip)
+  Sliding,   ///< force on the cone |q| = mu p (or any loaded frictionless contact)
+};
+
+const char* toString(ContactState state);
+
+/// One potential contact and its forces. Force on disc `a` is -p n - q t, on disc `b` +p n + q t, with
+/// t = (-n_y, n_x); for a wall contact the force on the disc is +p n - q t (n the wall's inward normal).
+struct ContactResult {
+  int a = -1;            ///< first disc id
+  int b = -1;            ///< second disc id, or the wall id when `wall`
+  bool wall = false;
+  int indexA = -1;       ///< index of disc a in Scene::discs
+  int indexB = -1;       ///< index of disc b in Scene::discs, or of the wall in Scene::walls
+  Vec2 normal{0.0, 0.0}; ///< from a to b (disc-disc), or the wall's inward normal
+  double gap = 0.0;      ///< initial gap g0 (eq. 8)
+  double mu = 0.0;       ///< friction coefficient tan(min(phi_a, phi_b)) (0 when frictionless)
+  double p = 0.0;        ///< normal force, >= 0
+  double q = 0.0;        ///< tangential force, |q| <= mu p
+  double closing = 0.0;  ///< normal closing displacement du_N over the step (eq. 33)
+  double slip = 0.0;     ///< tangential slip du_T over the step (eq. 33)
+  ContactState state = ContactState::Open;
+};
+
+struct DiscState {
+  Vec2 pos{0.0, 0.0};
+  double angle = 0.0;
+  Vec2 vel{0.0, 0.0};
+  double angVel = 0.0;
+};
+
+struct StepResult {
+  SolveInfo solve;                      ///< status, iterations, residuals, factorisations, timings
+  std::vector<DiscState> discs;         ///< (discs) new state; filled only when solve.status is Solved
+  std::vector<Vec2> wallPoints;         ///< (walls) new wall points
+  std::vector<ContactResult> contacts;  ///< all potential contacts (forces zero unless solved)
+  int potentialContacts = 0;
+  int activeContacts = 0;               ///< contacts carrying a force
+  long nonEdgePairs = 0;                ///< potential pairs that are not triangulation edges
+  double contactSeconds = 0.0;          ///< potential-contact detection
+  double assemblySeconds = 0.0;         ///< building the QP
+  double stepSeconds = 0.0;             ///< whole step
+  double lengthScale = 0.0;             ///< scales of the solver's non-dimensionalised problem
+  double forceScale = 0.0;
+  bool solved() const { return solve.status == SolverStatus::Solved; }
+};
+
+}  // namespace gcd

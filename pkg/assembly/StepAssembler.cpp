@@ -1,0 +1,185 @@
+#include "assembly/StepAssembler.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gcd {
+namespace {
+
+bool rotationPrescribed(const Disc& d, ContactModel model) {
+  return (d.blocked & kDofRot) != 0 || model == ContactModel::RotationsLocked;
+}
+
+}  // namespace
+
+double contactFriction(const Scene& scene, const PotentialContact& c, ContactModel model) {
+  if (model == ContactModel::Frictionless) return 0.0;
+  const double phiA = scene.discs[c.i].frictionAngle;
+  const double phiB = c.wall >= 0 ? scene.walls[c.wall].frictionAngle : scene.discs[c.j].frictionAngle;
+  return std::tan(std::min(phiA, phiB));
+}
+
+ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, const StepAssembly& assembly) {
+  ContactJacobian J;
+  const Vec2& n = c.normal;
+  const Vec2 t(-n.y(), n.x());
+  const Disc& a = scene.discs[c.i];
+  if (c.wall >= 0) {
+    // Closing -n.(dx_i - dc), slip t.(dx_i - dc) - r_i dphi_i (FORMULATION.md).
+    const Vec2& dc = assembly.wallDisplacement[c.wall];
+    J.ndofs = 3;
+    J.BN = {-n.x(), -n.y(), 0.0, 0, 0, 0};
+    J.BT = {t.x(), t.y(), -a.radius, 0, 0, 0};
+    J.cN = n.dot(dc);
+    J.cT = -t.dot(dc);
+    return J;
+  }
+  // Closing n.(dx_i - dx_j), slip t.(dx_i - dx_j) + r_i dphi_i + r_j dphi_j.
+  const Disc& b = scene.discs[c.j];
+  J.ndofs = 6;
+  J.BN = {n.x(), n.y(), 0.0, -n.x(), -n.y(), 0.0};
+  J.BT = {t.x(), t.y(), a.radius, -t.x(), -t.y(), b.radius};
+  return J;
+}
+
+ReachInput stepReach(const Scene& scene, const StepSettings& s) {
+  ReachInput reach;
+  reach.reachFactor = s.contacts.reachFactor;
+  reach.minGap = s.contacts.minGap;
+  reach.discReach.resize(scene.discs.size());
+  for (size_t i = 0; i < scene.discs.size(); ++i) {
+    const Disc& d = scene.discs[i];
+    Vec2 u = s.dt * d.vel;
+    if (s.mode == StepMode::Dynamic) {
+      const Vec2 a = d.force / d.mass + s.gravity;
+      for (int k = 0; k < 2; ++k)
+        if ((d.blocked & (1 << k)) == 0) u[k] += s.theta * s.dt * s.dt * a[k];
+    }
+    reach.discReach[i] = u;
+  }
+  reach.wallReach.resize(scene.walls.size());
+  for (size_t w = 0; w < scene.walls.size(); ++w) reach.wallReach[w] = s.dt * scene.walls[w].vel;
+  return reach;
+}
+
+void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<PotentialContact>& contacts,
+                  StepAssembly& as, QpProblem& pb) {
+  const int nd = static_cast<int>(scene.discs.size());
+  const bool dynamic = s.mode == StepMode::Dynamic;
+  const double hFactor = dynamic ? 1.0 / (s.theta * s.dt * s.dt) : 0.0;  // M-bar = M / (theta dt^2), eq. (5)
+
+  // Scales.
+  const double L = meanRadius(scene);
+  double meanMbarL = 0.0, meanForce = 0.0;
+  for (const Disc& d : scene.discs) {
+    meanMbarL += d.mass * hFactor * L;
+    meanForce += (d.force + d.mass * s.gravity).norm();
+  }
+  if (nd > 0) {
+    meanMbarL /= nd;
+    meanForce /= nd;
+  }
+  double F = dynamic ? std::max(meanMbarL, meanForce) : meanForce;
+  if (!(F > 0) || !std::isfinite(F)) F = 1.0;
+  as.lengthScale = L;
+  as.forceScale = F;
+
+  // Unknowns and prescribed motion.
+  as.unknown.assign(nd, {-1, -1, -1});
+  as.prescribed.assign(nd, {0.0, 0.0, 0.0});
+  as.dofScale.clear();
+  for (int i = 0; i < nd; ++i) {
+    const Disc& d = scene.discs[i];
+    for (int k = 0; k < 2; ++k) {
+      if (d.blocked & (1 << k)) {
+        as.prescribed[i][k] = s.dt * d.vel[k];
+      } else {
+        as.unknown[i][k] = static_cast<int>(as.dofScale.size());
+        as.dofScale.push_back(L);
+      }
+    }
+    if (rotationPrescribed(d, s.model)) {
+      as.prescribed[i][2] = (d.blocked & kDofRot) ? s.dt * d.angVel : 0.0;
+    } else {
+      as.unknown[i][2] = static_cast<int>(as.dofScale.size());
+      as.dofScale.push_back(1.0);
+    }
+  }
+  as.wallDisplacement.resize(scene.walls.size());
+  for (size_t w = 0; w < scene.walls.size(); ++w) as.wallDisplacement[w] = s.dt * scene.walls[w].vel;
+
+  // Objective: eqs. (5, 27) with J-bar omega0 dt (FORMULATION.md); static limit: H = 0, f = f_ext (eq. 35).
+  const int n = static_cast<int>(as.dofScale.size());
+  pb.reset(n);
+  const double FL = F * L;
+  for (int i = 0; i < nd; ++i) {
+    const Disc& d = scene.discs[i];
+    const Vec2 fext = d.force + d.mass * s.gravity;
+    for (int k = 0; k < 3; ++k) {
+      const int u = as.unknown[i][k];
+      if (u < 0) continue;
+      const double h = (k < 2 ? d.mass : d.inertia) * hFactor;
+      const double v0 = k < 2 ? d.vel[k] : d.angVel;
+      const double f = (k < 2 ? fext[k] : d.torque) + (dynamic ? h * v0 * s.dt : 0.0);
+      const double sc = as.dofScale[u];
+      pb.H[u] = h * sc * sc / FL;
+      pb.f[u] = f * sc / FL;
+    }
+  }
+
+  // Constraints: eq. (33) as the two rows BN +- mu BT (one row, eq. 13, when mu = 0).
+  as.mu.resize(contacts.size());
+  as.block.assign(contacts.size(), -1);
+  int dofs[6];
+  double rows[12];
+  double rhs[2];
+  for (size_t c = 0; c < contacts.size(); ++c) {
+    const PotentialContact& pc = contacts[c];
+    const double mu = contactFriction(scene, pc, s.model);
+    as.mu[c] = mu;
+    const ContactJacobian J = contactJacobian(scene, pc, as);
+    const int nrows = mu > 0 ? 2 : 1;
+    double g[2] = {pc.gap - J.cN - mu * J.cT, pc.gap - J.cN + mu * J.cT};
+    int nfree = 0;
+    for (int k = 0; k < J.ndofs; ++k) {
+      const int disc = k < 3 ? pc.i : pc.j;
+      const int dof = k % 3;
+      const double aPlus = J.BN[k] + mu * J.BT[k];
+      const double aMinus = J.BN[k] - mu * J.BT[k];
+      const int u = as.unknown[disc][dof];
+      if (u < 0) {
+        const double presc = as.prescribed[disc][dof];
+        g[0] -= aPlus * presc;
+        g[1] -= aMinus * presc;
+        continue;
+      }
+      if (aPlus == 0.0 && (nrows == 1 || aMinus == 0.0)) continue;
+      const double sc = as.dofScale[u] / L;
+      dofs[nfree] = u;
+      rows[nfree] = aPlus * sc;
+      rows[6 + nfree] = aMinus * sc;
+      ++nfree;
+    }
+    if (nfree == 0) continue;
+    // Row-major nrows x nfree.
+    double local[12];
+    for (int k = 0; k < nfree; ++k) {
+      local[k] = rows[k];
+      if (nrows == 2) local[nfree + k] = rows[6 + k];
+    }
+    rhs[0] = g[0] / L;
+    rhs[1] = g[1] / L;
+    as.block[c] = pb.addBlock(ConeKind::Orthant, dofs, nfree, local, rhs, nrows);
+  }
+}
+
+std::array<double, 3> discDisplacement(const StepAssembly& as, int i, const Eigen::VectorXd& y) {
+  std::array<double, 3> d = as.prescribed[i];
+  for (int k = 0; k < 3; ++k) {
+    const int u = as.unknown[i][k];
+    if (u >= 0) d[k] = y[u] * as.dofScale[u];
+  }
+  return d;
+}
+
+}  // namespace gcd

@@ -1,0 +1,63 @@
+// Assembly of one step's QP (eq. 33, or eq. 13 frictionless, or eq. 35 in the static limit) from the scene
+// and its potential contacts, non-dimensionalised for the interior-point solver.
+//
+// Unknowns: the free DOFs of every disc, y = (dx, dy, dphi) (FORMULATION.md conventions). Prescribed DOFs
+// (blocked ones, moving with vel * dt; rotations under ContactModel::RotationsLocked, fixed) and wall motions
+// are constants moved to the right-hand side.
+//
+// Scaling: lengths in L = mean radius, rotations in radians, forces in F (dynamic: the larger of the mean
+// m-bar L and the mean external force; static: the mean external force, 1 if none). A scaled unknown
+// y^_k = y_k / dofScale_k, rows A^ = A diag(dofScale) / L, g^ = g / L, H^ = H dofScale^2 / (F L),
+// f^ = f dofScale / (F L); the multipliers come back as lambda = F lambda^.
+#pragma once
+
+#include "StepSettings.hpp"
+#include "contact/PotentialContacts.hpp"
+#include "scene/Scene.hpp"
+#include "solver/QpProblem.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <vector>
+
+namespace gcd {
+
+struct StepAssembly {
+  double lengthScale = 1.0;                       ///< L
+  double forceScale = 1.0;                        ///< F
+  std::vector<std::array<int, 3>> unknown;        ///< (discs) unknown of (x, y, phi), or -1 if prescribed
+  std::vector<std::array<double, 3>> prescribed;  ///< (discs) displacement of prescribed DOFs
+  std::vector<double> dofScale;                   ///< (unknowns) physical size of one scaled unit
+  std::vector<Vec2> wallDisplacement;             ///< (walls) dt * vel
+  std::vector<double> mu;                         ///< (contacts) friction coefficient used
+  std::vector<int> block;                         ///< (contacts) block of the QP, -1 if the contact has no
+                                                  ///< free DOF (between prescribed bodies: not enforced)
+};
+
+/// Contact kinematics of eq. (33): closing du_N = BN . d + cN and slip du_T = BT . d + cT over the local
+/// displacements d = (dx_i, dy_i, dphi_i[, dx_j, dy_j, dphi_j]); cN, cT carry a wall's own motion.
+struct ContactJacobian {
+  int ndofs = 0;  ///< 6 disc-disc, 3 disc-wall
+  std::array<double, 6> BN{};
+  std::array<double, 6> BT{};
+  double cN = 0.0;
+  double cT = 0.0;
+};
+
+ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, const StepAssembly& assembly);
+
+/// mu = tan(min(phi_a, phi_b)) (YADE's FrictMat rule), 0 for ContactModel::Frictionless.
+double contactFriction(const Scene& scene, const PotentialContact& c, ContactModel model);
+
+/// Builds the scaled QP: one block per contact with a free DOF, in the order of `contacts`.
+void assembleStep(const Scene& scene, const StepSettings& settings, const std::vector<PotentialContact>& contacts,
+                  StepAssembly& assembly, QpProblem& problem);
+
+/// Physical displacement (dx, dy, dphi) of disc i for the scaled solution y.
+std::array<double, 3> discDisplacement(const StepAssembly& assembly, int i, const Eigen::VectorXd& y);
+
+/// Free-flight displacement of every disc and wall over the step (the reach of PotentialContacts.hpp).
+ReachInput stepReach(const Scene& scene, const StepSettings& settings);
+
+}  // namespace gcd

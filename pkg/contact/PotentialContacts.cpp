@@ -1,0 +1,202 @@
+#include "contact/PotentialContacts.hpp"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Regular_triangulation_2.h>
+#include <CGAL/Regular_triangulation_face_base_2.h>
+#include <CGAL/Regular_triangulation_vertex_base_2.h>
+#include <CGAL/Triangulation_data_structure_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace gcd {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_2;
+using WeightedPoint = Kernel::Weighted_point_2;
+
+using RegularVb = CGAL::Triangulation_vertex_base_with_info_2<int, Kernel,
+                                                              CGAL::Regular_triangulation_vertex_base_2<Kernel>>;
+using RegularFb = CGAL::Regular_triangulation_face_base_2<Kernel>;
+using RegularTri = CGAL::Regular_triangulation_2<Kernel, CGAL::Triangulation_data_structure_2<RegularVb, RegularFb>>;
+
+using DelaunayVb = CGAL::Triangulation_vertex_base_with_info_2<int, Kernel>;
+using DelaunayTri =
+    CGAL::Delaunay_triangulation_2<Kernel, CGAL::Triangulation_data_structure_2<DelaunayVb>>;
+
+bool makeContact(const Scene& scene, int i, int j, PotentialContact& c) {
+  const Disc& a = scene.discs[i];
+  const Disc& b = scene.discs[j];
+  const Vec2 d = b.pos - a.pos;
+  const double dist = d.norm();
+  c.i = i;
+  c.j = j;
+  c.wall = -1;
+  c.gap = dist - a.radius - b.radius;
+  c.normal = dist > 0 ? Vec2(d / dist) : Vec2(1.0, 0.0);
+  return true;
+}
+
+void appendWallContacts(const Scene& scene, const ReachInput& reach, double rMean,
+                        std::vector<PotentialContact>& out) {
+  for (int w = 0; w < static_cast<int>(scene.walls.size()); ++w) {
+    const Wall& wall = scene.walls[w];
+    const Vec2 normal = wall.normal.normalized();
+    for (int i = 0; i < static_cast<int>(scene.discs.size()); ++i) {
+      const Disc& d = scene.discs[i];
+      const double gap = normal.dot(d.pos - wall.point) - d.radius;
+      if (gap <= discWallCutoff(reach, rMean, i, w)) {
+        PotentialContact c;
+        c.i = i;
+        c.wall = w;
+        c.normal = normal;
+        c.gap = gap;
+        out.push_back(c);
+      }
+    }
+  }
+}
+
+double maxReach(const ReachInput& reach) {
+  double u = 0.0;
+  for (const Vec2& v : reach.discReach) u = std::max(u, v.norm());
+  return u;
+}
+
+}  // namespace
+
+double meanRadius(const Scene& scene) {
+  if (scene.discs.empty()) return 1.0;
+  double sum = 0.0;
+  for (const Disc& d : scene.discs) sum += d.radius;
+  return sum / static_cast<double>(scene.discs.size());
+}
+
+double discPairCutoff(const ReachInput& reach, double rMean, int i, int j) {
+  return reach.reachFactor * (reach.discReach[i] - reach.discReach[j]).norm() + reach.minGap * rMean;
+}
+
+double discWallCutoff(const ReachInput& reach, double rMean, int i, int w) {
+  return reach.reachFactor * (reach.discReach[i] - reach.wallReach[w]).norm() + reach.minGap * rMean;
+}
+
+void findPotentialContactsBruteForce(const Scene& scene, const ReachInput& reach,
+                                     std::vector<PotentialContact>& out) {
+  out.clear();
+  const double rMean = meanRadius(scene);
+  const int n = static_cast<int>(scene.discs.size());
+  PotentialContact c;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      makeContact(scene, i, j, c);
+      if (c.gap <= discPairCutoff(reach, rMean, i, j)) out.push_back(c);
+    }
+  appendWallContacts(scene, reach, rMean, out);
+}
+
+struct PotentialContactFinder::Impl {
+  std::vector<int> stamp;     // (discs) last source vertex that reached each disc, + 1
+  std::vector<int> found;     // partners of the current source
+  std::vector<char> isEdge;   // (discs) partner reached directly from the source
+
+  template <class Tri, class MakePoint>
+  bool run(const Scene& scene, const ReachInput& reach, MakePoint makePoint, std::vector<PotentialContact>& out,
+           long& nonEdge, long& edges) {
+    const int n = static_cast<int>(scene.discs.size());
+    using Vertex = typename Tri::Vertex_handle;
+    std::vector<std::pair<typename Tri::Point, int>> points;
+    points.reserve(n);
+    for (int i = 0; i < n; ++i) points.emplace_back(makePoint(scene.discs[i]), i);
+    Tri tri;
+    tri.insert(points.begin(), points.end());
+    if (tri.dimension() < 2) return false;
+    std::vector<Vertex> handle(n);
+    std::vector<char> present(n, 0);
+    for (auto v = tri.finite_vertices_begin(); v != tri.finite_vertices_end(); ++v) {
+      handle[v->info()] = v;
+      present[v->info()] = 1;
+    }
+    // A hidden (regular) or duplicate point has no vertex: only with overlaps far beyond what validation
+    // allows. Fall back to brute force then.
+    if (std::find(present.begin(), present.end(), 0) != present.end()) return false;
+    edges = std::distance(tri.finite_edges_begin(), tri.finite_edges_end());
+
+    const double rMean = meanRadius(scene);
+    double rMax = 0.0;
+    for (const Disc& d : scene.discs) rMax = std::max(rMax, d.radius);
+    const double uMax = maxReach(reach);
+    stamp.assign(n, 0);
+    isEdge.assign(n, 0);
+    std::vector<Vertex> stack;
+    PotentialContact c;
+    for (int i = 0; i < n; ++i) {
+      const Disc& di = scene.discs[i];
+      const double ci = reach.reachFactor * (reach.discReach[i].norm() + uMax) + reach.minGap * rMean;
+      const double ri = 2.0 * (di.radius + rMax + ci) + rMax;
+      const double ri2 = ri * ri;
+      found.clear();
+      stack.assign(1, handle[i]);
+      stamp[i] = i + 1;
+      bool source = true;
+      while (!stack.empty()) {
+        const Vertex v = stack.back();
+        stack.pop_back();
+        auto circ = tri.incident_vertices(v), done = circ;
+        do {
+          if (tri.is_infinite(circ)) continue;
+          const int k = circ->info();
+          if (stamp[k] == i + 1) continue;
+          stamp[k] = i + 1;
+          isEdge[k] = source ? 1 : 0;
+          if ((scene.discs[k].pos - di.pos).squaredNorm() > ri2) continue;
+          if (k > i) found.push_back(k);
+          stack.push_back(handle[k]);
+        } while (++circ != done);
+        source = false;
+      }
+      std::sort(found.begin(), found.end());
+      for (int k : found) {
+        makeContact(scene, i, k, c);
+        if (c.gap <= discPairCutoff(reach, rMean, i, k)) {
+          out.push_back(c);
+          if (!isEdge[k]) ++nonEdge;
+        }
+      }
+    }
+    return true;
+  }
+};
+
+PotentialContactFinder::PotentialContactFinder() : impl_(std::make_unique<Impl>()) {}
+PotentialContactFinder::~PotentialContactFinder() = default;
+
+void PotentialContactFinder::find(const Scene& scene, const ReachInput& reach, TriangulationKind kind,
+                                  std::vector<PotentialContact>& out) {
+  out.clear();
+  nonEdgePairs_ = 0;
+  triangulationEdges_ = 0;
+  bool ok = false;
+  if (scene.discs.size() >= 3) {
+    if (kind == TriangulationKind::Regular) {
+      ok = impl_->run<RegularTri>(
+          scene, reach,
+          [](const Disc& d) { return WeightedPoint(Point(d.pos.x(), d.pos.y()), d.radius * d.radius); }, out,
+          nonEdgePairs_, triangulationEdges_);
+    } else {
+      ok = impl_->run<DelaunayTri>(
+          scene, reach, [](const Disc& d) { return Point(d.pos.x(), d.pos.y()); }, out, nonEdgePairs_,
+          triangulationEdges_);
+    }
+  }
+  if (!ok) {
+    findPotentialContactsBruteForce(scene, reach, out);
+    return;
+  }
+  appendWallContacts(scene, reach, meanRadius(scene), out);
+}
+
+}  // namespace gcd

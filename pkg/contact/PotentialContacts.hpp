@@ -1,0 +1,96 @@
+// Potential contacts of a step (paper 2.8): disc-disc pairs found through a CGAL triangulation of the centres
+// and disc-wall pairs, both filtered by one documented gap criterion.
+//
+// Criterion. Let u_i be disc i's free-flight displacement over the step (what it would travel with no
+// contact: dt v_i + theta dt^2 a_i in the dynamic mode, with a_i the external acceleration and gravity; dt v_i
+// in the static limit, where only prescribed motion is known; a blocked DOF moves dt v exactly). A pair is a
+// potential contact when its initial gap is within reach:
+//
+//     g0_ij <= c_ij = reachFactor * |u_i - u_j| + minGap * rMean         (a wall w: u_j = dt v_w)
+//
+// reachFactor > 1 covers momentum passed along by collisions within the step, minGap keeps every touching or
+// nearly touching pair (and is the whole criterion in the static limit). The paper notes that a pair missed
+// this way costs at most a small penetration that the next step corrects.
+//
+// Completeness. Every pair satisfying the criterion is found, not only triangulation edges: the segment
+// between the centres of such a pair crosses only power (or Voronoi) cells of discs lying within
+// R_i = 2 (r_i + r_max + C_i) + r_max of centre i, with C_i >= c_ij for all j, so a search over the
+// triangulation from each vertex restricted to that ball reaches every partner. The test compares with
+// brute force.
+#pragma once
+
+#include "scene/Scene.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace gcd {
+
+enum class TriangulationKind {
+  Regular,   ///< weighted (power) triangulation with weights r^2: the natural one for polydisperse discs
+  Delaunay,  ///< plain Delaunay triangulation of the centres, as in the paper
+};
+
+struct ContactSettings {
+  /// Safety factor on the relative free-flight displacement. Range >= 0.
+  double reachFactor = 2.0;
+  /// Gap always kept, in mean radii. Range >= 0.
+  double minGap = 0.1;
+  TriangulationKind triangulation = TriangulationKind::Regular;
+};
+
+/// One potential contact. For disc-disc, normal = (x_j - x_i)/|x_j - x_i| points from disc i to disc j; for
+/// a wall it is the wall's inward unit normal (from the wall to the disc).
+struct PotentialContact {
+  int i = -1;      ///< disc index in Scene::discs
+  int j = -1;      ///< second disc index, or -1 for a wall
+  int wall = -1;   ///< wall index in Scene::walls, or -1
+  Vec2 normal{0.0, 0.0};
+  double gap = 0.0;  ///< g0 (eq. 8): negative when overlapping
+};
+
+/// Free-flight displacement u_i of every disc over the step (see the criterion above).
+struct ReachInput {
+  std::vector<Vec2> discReach;  ///< (discs)
+  std::vector<Vec2> wallReach;  ///< (walls)
+  double reachFactor = 2.0;
+  double minGap = 0.1;          ///< in mean radii
+};
+
+class PotentialContactFinder {
+ public:
+  PotentialContactFinder();
+  ~PotentialContactFinder();
+  PotentialContactFinder(const PotentialContactFinder&) = delete;
+  PotentialContactFinder& operator=(const PotentialContactFinder&) = delete;
+
+  /// All disc-disc pairs (i < j, sorted by i then j) and then disc-wall pairs (sorted by wall then disc)
+  /// within the criterion. Deterministic.
+  void find(const Scene& scene, const ReachInput& reach, TriangulationKind kind,
+            std::vector<PotentialContact>& out);
+
+  /// Number of disc-disc pairs of the last find() that are not edges of the triangulation.
+  long nonEdgePairs() const { return nonEdgePairs_; }
+  /// Triangulation edges of the last find() (finite edges).
+  long triangulationEdges() const { return triangulationEdges_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  long nonEdgePairs_ = 0;
+  long triangulationEdges_ = 0;
+};
+
+/// The same criterion by O(n^2) brute force: the reference for tests.
+void findPotentialContactsBruteForce(const Scene& scene, const ReachInput& reach,
+                                     std::vector<PotentialContact>& out);
+
+/// Gap cutoff c_ij of the criterion for discs i and j.
+double discPairCutoff(const ReachInput& reach, double rMean, int i, int j);
+/// Gap cutoff of the criterion for disc i and wall w.
+double discWallCutoff(const ReachInput& reach, double rMean, int i, int w);
+
+/// Mean disc radius of a scene (1 if it has no discs).
+double meanRadius(const Scene& scene);
+
+}  // namespace gcd

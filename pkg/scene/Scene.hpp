@@ -1,0 +1,57 @@
+// Scene data for one 2D granular-contact-dynamics step: discs and walls.
+//
+// Conventions (FORMULATION.md): discs move in the xy plane, the rotation phi is counter-clockwise about +z.
+// Units are whatever the caller uses, consistently (SI in YADE). The scene is plain data: a step reads it and
+// returns a new state (ContactDynamics::step); it never modifies it.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace gcd {
+
+using Vec2 = Eigen::Vector2d;
+
+/// Degrees of freedom of a disc, as bits of Disc::blocked.
+enum DofBit : std::uint8_t {
+  kDofX = 1,    ///< translation along x
+  kDofY = 2,    ///< translation along y
+  kDofRot = 4,  ///< rotation about z
+  kDofAll = 7,
+};
+
+/// One disc. A blocked DOF is not an unknown of the step: it moves with its prescribed velocity
+/// (vel or angVel) over the step, like a YADE body with blockedDOFs, and it is not changed by contact forces.
+struct Disc {
+  int id = -1;             ///< caller's id (YADE body id), used in error messages and output
+  Vec2 pos{0.0, 0.0};      ///< centre, at the start of the step
+  double angle = 0.0;      ///< rotation phi [rad], counter-clockwise
+  double radius = 0.0;     ///< > 0
+  double mass = 0.0;       ///< > 0
+  double inertia = 0.0;    ///< moment of inertia about z, > 0
+  Vec2 vel{0.0, 0.0};      ///< velocity at the start of the step (prescribed for blocked DOFs)
+  double angVel = 0.0;     ///< angular velocity [rad/s] (prescribed if rotation is blocked)
+  Vec2 force{0.0, 0.0};    ///< external force over the step (gravity is added from StepSettings)
+  double torque = 0.0;     ///< external torque
+  double frictionAngle = 0.0;  ///< [rad], in [0, pi/2)
+  std::uint8_t blocked = 0;    ///< OR of DofBit
+};
+
+/// A rigid half-plane: the admissible side is {x : normal . (x - point) >= 0}. A wall moves with its
+/// prescribed velocity (zero: fixed).
+struct Wall {
+  int id = -1;              ///< caller's id (YADE body id)
+  Vec2 point{0.0, 0.0};     ///< a point on the wall, at the start of the step
+  Vec2 normal{0.0, 1.0};    ///< inward normal (normalised by the step; must be non-zero)
+  Vec2 vel{0.0, 0.0};       ///< prescribed velocity
+  double frictionAngle = 0.0;  ///< [rad], in [0, pi/2)
+};
+
+struct Scene {
+  std::vector<Disc> discs;
+  std::vector<Wall> walls;
+};
+
+}  // namespace gcd

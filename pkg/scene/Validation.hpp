@@ -1,0 +1,22 @@
+// Validation of a step's input, in one place. Every check throws InputError naming the disc or wall (its id
+// and index), the parameter, the value and the allowed range.
+#pragma once
+
+#include "StepSettings.hpp"
+#include "contact/PotentialContacts.hpp"
+#include "scene/Scene.hpp"
+
+#include <vector>
+
+namespace gcd {
+
+/// @throws InputError for dt, theta, gravity or contact/solver settings outside their ranges.
+void validateSettings(const StepSettings& settings);
+/// @throws InputError for NaN/inf values, radius/mass/inertia <= 0, friction angles outside [0, pi/2),
+/// zero wall normals, blocked-DOF masks outside 0..7.
+void validateScene(const Scene& scene);
+/// @throws InputError when two discs overlap by more than the smaller radius, or a disc crosses a wall by
+/// more than its radius.
+void validateOverlaps(const Scene& scene, const std::vector<PotentialContact>& contacts);
+
+}  // namespace gcd

@@ -1,0 +1,47 @@
+// Dense Cholesky reference path (Eigen LLT) behind the LinearSolver seam, for tests on small problems.
+#include "solver/LinearSolver.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace gcd {
+namespace {
+
+class DenseSolver final : public LinearSolver {
+ public:
+  void analyse(const SymmetricPattern& p) override {
+    pattern_ = &p;
+    matrix_.setZero(p.n, p.n);
+  }
+  bool factor(const double* values) override {
+    const SymmetricPattern& p = *pattern_;
+    matrix_.setZero();
+    for (int j = 0; j < p.n; ++j)
+      for (int k = p.colPtr[j]; k < p.colPtr[j + 1]; ++k) {
+        matrix_(p.rowIdx[k], j) = values[k];
+        matrix_(j, p.rowIdx[k]) = values[k];
+      }
+    llt_.compute(matrix_);
+    return llt_.info() == Eigen::Success;
+  }
+  void solve(const double* b, double* x) override {
+    const int n = pattern_->n;
+    Eigen::VectorXd rhs = Eigen::Map<const Eigen::VectorXd>(b, n);
+    Eigen::Map<Eigen::VectorXd>(x, n) = llt_.solve(rhs);
+  }
+  long factorNnz() const override {
+    const long n = pattern_ ? pattern_->n : 0;
+    return n * (n + 1) / 2;
+  }
+
+ private:
+  const SymmetricPattern* pattern_ = nullptr;
+  Eigen::MatrixXd matrix_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+};
+
+}  // namespace
+
+std::unique_ptr<LinearSolver> makeDenseSolver() { return std::make_unique<DenseSolver>(); }
+
+}  // namespace gcd

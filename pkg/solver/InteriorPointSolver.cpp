@@ -1,0 +1,286 @@
+#include "solver/InteriorPointSolver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+
+namespace gcd {
+
+const char* toString(SolverStatus status) {
+  switch (status) {
+    case SolverStatus::Solved: return "solved";
+    case SolverStatus::MaxIterations: return "max iterations";
+    case SolverStatus::InfeasibleOrUnbounded: return "infeasible or unbounded";
+    case SolverStatus::NumericalError: return "numerical error";
+  }
+  return "unknown";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+constexpr int kRefinementSteps = 2;
+
+double infNorm(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
+
+}  // namespace
+
+InteriorPointSolver::InteriorPointSolver(const SolverSettings& settings) : settings_(settings) {
+  validate(settings_);
+  linear_ = settings_.dense ? makeDenseSolver() : makeCholmodSolver();
+}
+
+void InteriorPointSolver::preparePattern(const QpProblem& pb, SolveInfo& info) {
+  if (pb.n == keyN_ && pb.dofStart == keyDofStart_ && pb.dofs == keyDofs_) {
+    info.symbolicReused = true;
+    return;
+  }
+  const auto t0 = Clock::now();
+  const int n = pb.n;
+  const auto key = [n](int r, int c) {
+    return static_cast<std::uint64_t>(std::max(r, c)) * static_cast<std::uint64_t>(n) +
+           static_cast<std::uint64_t>(std::min(r, c));
+  };
+  std::vector<std::uint64_t> entries;
+  entries.reserve(static_cast<size_t>(n) + pb.dofs.size() * 4);
+  for (int i = 0; i < n; ++i) entries.push_back(key(i, i));
+  for (int b = 0; b < pb.blocks(); ++b) {
+    const int* d = &pb.dofs[pb.dofStart[b]];
+    const int nd = pb.dofStart[b + 1] - pb.dofStart[b];
+    for (int a = 0; a < nd; ++a)
+      for (int c = a + 1; c < nd; ++c) entries.push_back(key(d[a], d[c]));
+  }
+  std::sort(entries.begin(), entries.end());
+  entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
+
+  pattern_.n = n;
+  pattern_.colPtr.assign(static_cast<size_t>(n) + 1, 0);
+  pattern_.rowIdx.resize(entries.size());
+  for (size_t k = 0; k < entries.size(); ++k) {
+    const int col = static_cast<int>(entries[k] / static_cast<std::uint64_t>(n));
+    pattern_.rowIdx[k] = static_cast<int>(entries[k] % static_cast<std::uint64_t>(n));
+    ++pattern_.colPtr[col + 1];
+  }
+  for (int j = 0; j < n; ++j) pattern_.colPtr[j + 1] += pattern_.colPtr[j];
+  const auto position = [this](int r, int c) {
+    const int row = std::min(r, c), col = std::max(r, c);
+    const auto first = pattern_.rowIdx.begin() + pattern_.colPtr[col];
+    const auto last = pattern_.rowIdx.begin() + pattern_.colPtr[col + 1];
+    return static_cast<int>(std::lower_bound(first, last, row) - pattern_.rowIdx.begin());
+  };
+  diagPos_.resize(n);
+  for (int i = 0; i < n; ++i) diagPos_[i] = pattern_.colPtr[i + 1] - 1;  // diagonal is last in its column
+  blockMapStart_.assign(1, 0);
+  blockMap_.clear();
+  for (int b = 0; b < pb.blocks(); ++b) {
+    const int* d = &pb.dofs[pb.dofStart[b]];
+    const int nd = pb.dofStart[b + 1] - pb.dofStart[b];
+    for (int a = 0; a < nd; ++a)
+      for (int c = a; c < nd; ++c) blockMap_.push_back(position(d[a], d[c]));
+    blockMapStart_.push_back(static_cast<int>(blockMap_.size()));
+  }
+  kValues_.setZero(pattern_.nnz());
+  linear_->analyse(pattern_);
+  keyN_ = n;
+  keyDofStart_ = pb.dofStart;
+  keyDofs_ = pb.dofs;
+  info.analyseSeconds = secondsSince(t0);
+}
+
+void InteriorPointSolver::assembleK(const QpProblem& pb) {
+  kValues_.setZero();
+  for (int i = 0; i < pb.n; ++i) kValues_[diagPos_[i]] = pb.H[i];
+  for (int b = 0; b < pb.blocks(); ++b) {
+    const int nd = pb.dofStart[b + 1] - pb.dofStart[b];
+    const int r0 = pb.rowStart[b], r1 = pb.rowStart[b + 1];
+    const double* a = &pb.values[pb.valueStart[b]];
+    const int* map = &blockMap_[blockMapStart_[b]];
+    // Orthant rows: K_b = sum_r D_r a_r a_r' (the second-order cone's W^{-2} block goes here).
+    for (int i = 0; i < nd; ++i)
+      for (int j = i; j < nd; ++j) {
+        double v = 0.0;
+        for (int r = r0; r < r1; ++r) v += D_[r] * a[(r - r0) * nd + i] * a[(r - r0) * nd + j];
+        kValues_[*map++] += v;
+      }
+  }
+  if (settings_.regularization > 0 && pb.n > 0) {
+    double mean = 0.0;
+    for (int i = 0; i < pb.n; ++i) mean += kValues_[diagPos_[i]];
+    mean /= pb.n;
+    const double delta = settings_.regularization * std::max(mean, 1.0);
+    for (int i = 0; i < pb.n; ++i) kValues_[diagPos_[i]] += delta;
+  }
+}
+
+// Newton direction for the complementarity right-hand side rc_ (eqs. 49, 55-57 reduced to K):
+//   K dy = -rd - A'(D rp - S^{-1} rc),  ds = -rp - A dy,  dlambda = -(rc + Lambda ds) / s.
+void InteriorPointSolver::newtonDirection(const QpProblem& pb) {
+  const Eigen::VectorXd& s = *s_;
+  const Eigen::VectorXd& l = *l_;
+  w_ = rc_.cwiseQuotient(s) - D_.cwiseProduct(rp_);  // minus (D rp - S^{-1} rc)
+  rhs_ = -rd_;
+  pb.multiplyTransposeAdd(w_, rhs_);
+  linear_->solve(rhs_.data(), dy_.data());
+  // Iterative refinement against the unregularised K = H + A'DA, applied as products: the error e = K dy - rhs
+  // of the reduced solve is exactly what the step adds to the dual residual (dlambda below is eliminated
+  // through D, whose entries reach 1e20 near the solution), so it is driven down here.
+  for (int k = 0; k < kRefinementSteps; ++k) {
+    pb.multiply(dy_, ay_);
+    w_ = D_.cwiseProduct(ay_);
+    refine_ = pb.H.cwiseProduct(dy_) - rhs_;
+    pb.multiplyTransposeAdd(w_, refine_);
+    if (refine_.lpNorm<Eigen::Infinity>() <= refinementTarget_) break;
+    linear_->solve(refine_.data(), refine_.data());
+    dy_ -= refine_;
+  }
+  pb.multiply(dy_, ay_);
+  ds_ = -rp_ - ay_;
+  dl_ = -(rc_ + l.cwiseProduct(ds_)).cwiseQuotient(s);
+}
+
+double InteriorPointSolver::maxStep() const {
+  double alpha = std::numeric_limits<double>::infinity();
+  const Eigen::VectorXd& s = *s_;
+  const Eigen::VectorXd& l = *l_;
+  for (Eigen::Index r = 0; r < s.size(); ++r) {
+    if (ds_[r] < 0) alpha = std::min(alpha, -s[r] / ds_[r]);
+    if (dl_[r] < 0) alpha = std::min(alpha, -l[r] / dl_[r]);
+  }
+  return alpha;
+}
+
+SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
+  const auto t0 = Clock::now();
+  SolveInfo info;
+  const int n = pb.n, m = pb.rows();
+  info.rows = m;
+  info.unknowns = n;
+  preparePattern(pb, info);
+
+  sol.y.setZero(n);
+  sol.s.setZero(m);
+  sol.lambda.setZero(m);
+  y_ = &sol.y;
+  s_ = &sol.s;
+  l_ = &sol.lambda;
+  Eigen::VectorXd& y = sol.y;
+  Eigen::VectorXd& s = sol.s;
+  Eigen::VectorXd& l = sol.lambda;
+  D_.setOnes(m);
+  rd_.setZero(n);
+  rp_.setZero(m);
+  rc_.setZero(m);
+  w_.setZero(m);
+  rhs_.setZero(n);
+  ay_.setZero(m);
+  dy_.setZero(n);
+  ds_.setZero(m);
+  dl_.setZero(m);
+  dsAff_.setZero(m);
+  dlAff_.setZero(m);
+  refine_.setZero(n);
+
+  const auto factorTimed = [&]() {
+    const auto tf = Clock::now();
+    const bool ok = linear_->factor(kValues_.data());
+    info.factorizationSeconds += secondsSince(tf);
+    ++info.factorizations;
+    info.factorNnz = linear_->factorNnz();
+    return ok;
+  };
+  const auto finish = [&](SolverStatus status) {
+    info.status = status;
+    info.solveSeconds = secondsSince(t0);
+    return info;
+  };
+
+  // Initial point (CVXOPT's coneqp): the least-squares point of (H + A'A) y = f + A'g, s = g - A y,
+  // lambda = -s, then Mehrotra's shifts into the interior, which keep the two scales of s and lambda.
+  assembleK(pb);
+  if (!factorTimed()) return finish(SolverStatus::NumericalError);
+  rhs_ = pb.f;
+  pb.multiplyTransposeAdd(pb.g, rhs_);
+  linear_->solve(rhs_.data(), y.data());
+  if (m == 0) {
+    rd_ = pb.H.cwiseProduct(y) - pb.f;
+    info.dualResidual = info.residual = infNorm(rd_) / (1.0 + infNorm(pb.f));
+    info.residualHistory.push_back(info.residual);
+    if (!std::isfinite(info.residual)) return finish(SolverStatus::NumericalError);
+    return finish(info.residual <= settings_.tolerance ? SolverStatus::Solved
+                                                       : SolverStatus::InfeasibleOrUnbounded);
+  }
+  pb.multiply(y, ay_);
+  s = pb.g - ay_;
+  l = -s;
+  {
+    const double shiftS = std::max(-1.5 * s.minCoeff(), 0.0);
+    const double shiftL = std::max(-1.5 * l.minCoeff(), 0.0);
+    s.array() += shiftS;
+    l.array() += shiftL;
+    const double sl = s.dot(l);
+    const double sumS = s.sum(), sumL = l.sum();
+    s.array() += 0.5 * sl / std::max(sumL, 1e-300);
+    l.array() += 0.5 * sl / std::max(sumS, 1e-300);
+    const double floor = 1e-8;
+    s = s.cwiseMax(floor);
+    l = l.cwiseMax(floor);
+  }
+
+  const double fNorm = 1.0 + infNorm(pb.f);
+  for (int it = 0;; ++it) {
+    // Residuals and termination (eq. 52), on the scaled problem.
+    pb.multiply(y, ay_);
+    rp_ = ay_ + s - pb.g;
+    rd_ = pb.H.cwiseProduct(y) - pb.f;
+    pb.multiplyTransposeAdd(l, rd_);
+    const double mu = s.dot(l) / m;
+    info.primalResidual = infNorm(rp_);
+    info.dualResidual = infNorm(rd_) / fNorm;
+    info.complementarity = mu;
+    info.residual = std::max({info.primalResidual, info.dualResidual, info.complementarity});
+    info.residualHistory.push_back(info.residual);
+    info.iterations = it;
+    if (!std::isfinite(info.residual)) return finish(SolverStatus::NumericalError);
+    if (info.residual <= settings_.tolerance) return finish(SolverStatus::Solved);
+    if (infNorm(y) > settings_.divergenceBound || infNorm(l) > settings_.divergenceBound)
+      return finish(SolverStatus::InfeasibleOrUnbounded);
+    if (it == settings_.maxIterations) return finish(SolverStatus::MaxIterations);
+
+    // The reduced solve must not add more than a small fraction of the dual tolerance to rd.
+    refinementTarget_ = 1e-2 * std::min(settings_.tolerance, info.dualResidual) * fNorm;
+    D_ = l.cwiseQuotient(s);
+    assembleK(pb);
+    if (!factorTimed()) return finish(SolverStatus::NumericalError);
+
+    if (settings_.predictorCorrector) {
+      rc_ = s.cwiseProduct(l);  // affine predictor: beta = 0
+      newtonDirection(pb);
+      const double alphaAff = std::min(1.0, maxStep());
+      const double muAff = (s + alphaAff * ds_).dot(l + alphaAff * dl_) / m;
+      const double sigma = std::pow(std::max(muAff, 0.0) / mu, 3);
+      dsAff_ = ds_;
+      dlAff_ = dl_;
+      // Corrector (eq. 54): second-order term and centring.
+      rc_ = s.cwiseProduct(l) + dsAff_.cwiseProduct(dlAff_);
+      rc_.array() -= sigma * mu;
+    } else {
+      rc_ = s.cwiseProduct(l);
+      rc_.array() -= 0.5 * mu;  // eq. (48) with gamma = 0.5/m
+    }
+    newtonDirection(pb);
+    const double alpha = std::min(1.0, settings_.stepFraction * maxStep());
+    info.stepLengths.push_back(alpha);
+    y += alpha * dy_;
+    s += alpha * ds_;
+    l += alpha * dl_;
+  }
+}
+
+}  // namespace gcd

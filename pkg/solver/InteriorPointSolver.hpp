@@ -1,0 +1,84 @@
+// Primal-dual interior-point method with Mehrotra's predictor-corrector (paper 4.2-4.3) for the QP of
+// QpProblem.hpp. Each iteration is one numeric Cholesky factorisation of the reduced Newton matrix
+//
+//     K = H + A' D A,   D = Lambda S^{-1}   (FORMULATION.md; the paper's eqs. 55-57 with C* eliminated),
+//
+// of the size of the unknowns, and two triangular solves (predictor and corrector). The symbolic analysis
+// is done once per sparsity pattern and reused across solves while the pattern stays the same.
+//
+// Seams (Clarabel's solver/core): residuals, per-block scaling (D for orthant rows; the Nesterov-Todd W of
+// second-order cones plugs in here), the KKT solve through LinearSolver, step length, termination.
+// No allocation inside the iteration loop: every workspace array is sized before it.
+#pragma once
+
+#include "solver/LinearSolver.hpp"
+#include "solver/QpProblem.hpp"
+#include "solver/SolverSettings.hpp"
+#include "solver/SolverStatus.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <vector>
+
+namespace gcd {
+
+/// Primal y, slacks s = g - A y and multipliers lambda (the contact forces) of a QP solve.
+struct QpSolution {
+  Eigen::VectorXd y;       ///< (n)
+  Eigen::VectorXd s;       ///< (m)
+  Eigen::VectorXd lambda;  ///< (m)
+};
+
+class InteriorPointSolver {
+ public:
+  /// @throws InputError if a setting is outside its range (see SolverSettings).
+  explicit InteriorPointSolver(const SolverSettings& settings = {});
+
+  /// Solves `problem`. On return `solution` holds the last iterate whatever the status; the caller decides
+  /// whether to use it (a step uses it only when the status is Solved).
+  SolveInfo solve(const QpProblem& problem, QpSolution& solution);
+
+  const SolverSettings& settings() const { return settings_; }
+
+ private:
+  void preparePattern(const QpProblem& problem, SolveInfo& info);
+  void assembleK(const QpProblem& problem);
+  void newtonDirection(const QpProblem& problem);
+  double maxStep() const;
+
+  SolverSettings settings_;
+  std::unique_ptr<LinearSolver> linear_;
+
+  // Pattern of K and where each block's local upper-triangle entries land in kValues_.
+  std::vector<int> keyDofStart_;  ///< dofStart of the analysed pattern (to detect a change)
+  std::vector<int> keyDofs_;      ///< dofs of the analysed pattern
+  int keyN_ = -1;
+  SymmetricPattern pattern_;
+  std::vector<int> diagPos_;      ///< (n) position of K(i,i) in kValues_
+  std::vector<int> blockMapStart_;  ///< (blocks + 1) into blockMap_
+  std::vector<int> blockMap_;     ///< per block, nd*(nd+1)/2 positions (local pairs a <= b, row-major)
+
+  // Iteration workspace (sizes: n unknowns, m rows).
+  Eigen::VectorXd kValues_;  ///< (nnz of K) values in pattern order
+  Eigen::VectorXd D_;        ///< (m) lambda / s
+  Eigen::VectorXd rd_;       ///< (n) dual residual H y - f + A' lambda
+  Eigen::VectorXd rp_;       ///< (m) primal residual A y + s - g
+  Eigen::VectorXd rc_;       ///< (m) complementarity right-hand side
+  Eigen::VectorXd w_;        ///< (m) rc / s - D rp
+  Eigen::VectorXd rhs_;      ///< (n) Newton right-hand side
+  Eigen::VectorXd ay_;       ///< (m) A y or A dy
+  Eigen::VectorXd dy_;       ///< (n) direction
+  Eigen::VectorXd refine_;   ///< (n) residual / correction of iterative refinement
+  Eigen::VectorXd ds_;       ///< (m) direction
+  Eigen::VectorXd dl_;       ///< (m) direction
+  Eigen::VectorXd dsAff_;    ///< (m) affine direction, kept for Mehrotra's second-order term
+  Eigen::VectorXd dlAff_;    ///< (m)
+  // Current iterate, referenced from the caller's QpSolution during solve().
+  double refinementTarget_ = 0.0;  ///< iterative refinement stops below this |K dy - rhs|_inf
+  Eigen::VectorXd* y_ = nullptr;
+  Eigen::VectorXd* s_ = nullptr;
+  Eigen::VectorXd* l_ = nullptr;
+};
+
+}  // namespace gcd

@@ -1,0 +1,37 @@
+// The linear solver behind the interior-point loop: analyse once per sparsity pattern, factor once per
+// iteration, solve twice (predictor and corrector) per factorisation. Third-party headers stay out of here.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+namespace gcd {
+
+/// Pattern of a symmetric matrix: its upper triangle (row <= column) in compressed columns, rows sorted.
+struct SymmetricPattern {
+  int n = 0;
+  std::vector<int> colPtr;  ///< (n + 1)
+  std::vector<int> rowIdx;  ///< (nnz)
+  long nnz() const { return static_cast<long>(rowIdx.size()); }
+};
+
+class LinearSolver {
+ public:
+  virtual ~LinearSolver() = default;
+  /// Symbolic analysis (fill-reducing ordering) of `pattern`; the pattern must stay alive while used.
+  virtual void analyse(const SymmetricPattern& pattern) = 0;
+  /// Numeric Cholesky factorisation of the matrix with the analysed pattern and `values` (nnz, in pattern
+  /// order). Returns false when the matrix is not numerically positive definite.
+  virtual bool factor(const double* values) = 0;
+  /// x = K^{-1} b, with the last factorisation; b and x have size n and may alias.
+  virtual void solve(const double* b, double* x) = 0;
+  /// Nonzeros of the factor L (after factor()).
+  virtual long factorNnz() const = 0;
+};
+
+/// Supernodal/simplicial sparse Cholesky from SuiteSparse CHOLMOD (AMD/METIS ordering, chosen by CHOLMOD).
+std::unique_ptr<LinearSolver> makeCholmodSolver();
+/// Dense Cholesky (Eigen LLT): the reference path for tests.
+std::unique_ptr<LinearSolver> makeDenseSolver();
+
+}  // namespace gcd

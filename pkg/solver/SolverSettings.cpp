@@ -1,0 +1,28 @@
+#include "solver/SolverSettings.hpp"
+
+#include "InputError.hpp"
+
+#include <sstream>
+
+namespace gcd {
+namespace {
+
+void require(bool ok, const char* name, double value, const char* range) {
+  if (ok) return;
+  std::ostringstream os;
+  os.precision(17);
+  os << "solver settings: " << name << " = " << value << " is outside its allowed range " << range;
+  throw InputError(os.str());
+}
+
+}  // namespace
+
+void validate(const SolverSettings& s) {
+  require(s.tolerance > 0 && s.tolerance < 1, "tolerance", s.tolerance, "(0, 1)");
+  require(s.maxIterations >= 1, "maxIterations", s.maxIterations, "[1, inf)");
+  require(s.stepFraction > 0 && s.stepFraction < 1, "stepFraction", s.stepFraction, "(0, 1)");
+  require(s.regularization >= 0 && s.regularization <= 1e-2, "regularization", s.regularization, "[0, 1e-2]");
+  require(s.divergenceBound > 1, "divergenceBound", s.divergenceBound, "(1, inf)");
+}
+
+}  // namespace gcd

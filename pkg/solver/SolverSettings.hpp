@@ -1,0 +1,33 @@
+// Settings of the primal-dual interior-point solver (paper 4.2-4.3). One typed struct, validated in one place.
+#pragma once
+
+namespace gcd {
+
+struct SolverSettings {
+  /// Convergence tolerance on the scaled KKT residual (eq. 52): primal, dual and complementarity residuals
+  /// of the internally non-dimensionalised problem (lengths in mean radii, forces in the problem's force
+  /// scale). The paper's 1e-6 by default. Range (0, 1).
+  double tolerance = 1e-6;
+  /// Maximum number of interior-point iterations (each one numeric factorisation). Range >= 1.
+  int maxIterations = 50;
+  /// Fraction of the step to the boundary of the positive orthant / cone (the paper's theta ~ 0.9 in
+  /// eq. 51; 0.99 is the usual choice with Mehrotra's corrector). Range (0, 1).
+  double stepFraction = 0.99;
+  /// Static regularisation added to the diagonal of the reduced Newton matrix K, relative to the mean of
+  /// its diagonal. It changes the Newton direction, never the problem solved. In the static limit it keeps
+  /// K non-singular for rattlers and for rotations that carry no load. Range [0, 1e-2].
+  double regularization = 1e-10;
+  /// Mehrotra's predictor-corrector (4.3). Off: one Newton step per iteration with barrier gamma*s'lambda
+  /// (eq. 48), gamma = 0.5/m. Kept for comparison; on is the default.
+  bool predictorCorrector = true;
+  /// A scaled primal variable (displacement in mean radii) above this bound is taken as the sign of an
+  /// unbounded program (a mechanism in the static limit); a scaled multiplier above it as infeasibility.
+  double divergenceBound = 1e10;
+  /// Use the dense Cholesky path instead of CHOLMOD (for tests and small problems only).
+  bool dense = false;
+};
+
+/// @throws InputError naming the setting, its value and its range.
+void validate(const SolverSettings& settings);
+
+}  // namespace gcd

@@ -1,0 +1,37 @@
+// Outcome and statistics of one interior-point solve.
+#pragma once
+
+#include <vector>
+
+namespace gcd {
+
+enum class SolverStatus {
+  Solved,                 ///< KKT residuals below tolerance
+  MaxIterations,          ///< iteration limit reached before convergence
+  InfeasibleOrUnbounded,  ///< iterates diverge: no admissible motion (infeasible) or a mechanism (unbounded)
+  NumericalError,         ///< factorisation failed or a NaN appeared
+};
+
+const char* toString(SolverStatus status);
+
+/// Per-solve statistics (Drake's SolverStats, Clarabel's Info).
+struct SolveInfo {
+  SolverStatus status = SolverStatus::NumericalError;
+  int iterations = 0;                   ///< interior-point iterations done
+  int factorizations = 0;               ///< numeric factorisations done (iterations + the initial point)
+  double residual = 0.0;                ///< final scaled KKT residual: max of the three below
+  double primalResidual = 0.0;          ///< final scaled ||A y + s - g||_inf / (1 + ||g||_inf)
+  double dualResidual = 0.0;            ///< final scaled ||H y - f + A' lambda||_inf / (1 + ||f||_inf)
+  double complementarity = 0.0;         ///< final scaled s' lambda / rows
+  std::vector<double> residualHistory;  ///< residual at the start of each iteration, and the final one
+  std::vector<double> stepLengths;      ///< step length of each iteration
+  double analyseSeconds = 0.0;          ///< symbolic analysis (0 when reused from the previous solve)
+  double factorizationSeconds = 0.0;    ///< all numeric factorisations of this solve
+  double solveSeconds = 0.0;            ///< whole solve, including the above
+  long factorNnz = 0;                   ///< nonzeros of the Cholesky factor
+  int rows = 0;                         ///< constraint rows
+  int unknowns = 0;                     ///< free DOFs
+  bool symbolicReused = false;          ///< the ordering of the previous solve was reused
+};
+
+}  // namespace gcd
