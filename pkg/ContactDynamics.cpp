@@ -34,7 +34,9 @@ void ContactDynamics::setSettings(const StepSettings& settings) {
   const SolverSettings* b = solver_ ? &solver_->settings() : nullptr;
   const bool same = b && a.tolerance == b->tolerance && a.maxIterations == b->maxIterations &&
                     a.stepFraction == b->stepFraction && a.regularization == b->regularization &&
-                    a.predictorCorrector == b->predictorCorrector && a.divergenceBound == b->divergenceBound &&
+                    a.dualRegularization == b->dualRegularization &&
+                    a.predictorCorrector == b->predictorCorrector &&
+                    a.centralityCorrectors == b->centralityCorrectors && a.divergenceBound == b->divergenceBound &&
                     a.dense == b->dense;
   if (!same) solver_ = std::make_unique<InteriorPointSolver>(settings.solver);
   settings_ = settings;

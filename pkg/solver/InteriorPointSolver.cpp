@@ -26,7 +26,8 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-constexpr int kRefinementSteps = 2;
+constexpr int kRefinementSteps = 6;  // at most, per direction; usually 0-2
+constexpr double kStallStep = 1e-8;
 
 double infNorm(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
 
@@ -102,11 +103,11 @@ void InteriorPointSolver::assembleK(const QpProblem& pb) {
     const int r0 = pb.rowStart[b], r1 = pb.rowStart[b + 1];
     const double* a = &pb.values[pb.valueStart[b]];
     const int* map = &blockMap_[blockMapStart_[b]];
-    // Orthant rows: K_b = sum_r D_r a_r a_r' (the second-order cone's W^{-2} block goes here).
+    // Orthant rows: K_b = sum_r D~_r a_r a_r' (the second-order cone's W^{-2} block goes here).
     for (int i = 0; i < nd; ++i)
       for (int j = i; j < nd; ++j) {
         double v = 0.0;
-        for (int r = r0; r < r1; ++r) v += D_[r] * a[(r - r0) * nd + i] * a[(r - r0) * nd + j];
+        for (int r = r0; r < r1; ++r) v += Dreg_[r] * a[(r - r0) * nd + i] * a[(r - r0) * nd + j];
         kValues_[*map++] += v;
       }
   }
@@ -119,30 +120,43 @@ void InteriorPointSolver::assembleK(const QpProblem& pb) {
   }
 }
 
-// Newton direction for the complementarity right-hand side rc_ (eqs. 49, 55-57 reduced to K):
-//   K dy = -rd - A'(D rp - S^{-1} rc),  ds = -rp - A dy,  dlambda = -(rc + Lambda ds) / s.
+// Reduced solve of the regularised augmented system
+//   [H  A'; A  -(E + rho)] (dy, dl) = (r1, r2),   E = S Lambda^{-1},
+// by K~ dy = r1 + A' D~ r2, dl = D~ (A dy - r2), with D~ = 1 / (E + rho) <= 1/rho (the matrix factorised).
+void InteriorPointSolver::solveReduced(const QpProblem& pb, const Eigen::VectorXd& r1, const Eigen::VectorXd& r2,
+                                       Eigen::VectorXd& dy, Eigen::VectorXd& dl) {
+  w_ = Dreg_.cwiseProduct(r2);
+  rhs_ = r1;
+  pb.multiplyTransposeAdd(w_, rhs_);
+  linear_->solve(rhs_.data(), dy.data());
+  ++solves_;
+  pb.multiply(dy, ay_);
+  dl = Dreg_.cwiseProduct(ay_ - r2);
+}
+
+// Newton direction for the complementarity right-hand side rc_ (eqs. 49, 55-57). With ds eliminated,
+//   H dy + A' dl = -rd,   A dy - E dl = -rp + Lambda^{-1} rc,   ds = -rp - A dy.
+// The factorised matrix carries the dual regularisation rho (and the primal delta of assembleK); iterative
+// refinement against the unregularised system removes their effect. Refining the augmented system, not
+// the reduced one, keeps the error in dl free of the 1/E factors that reach 1e20 near the solution.
 void InteriorPointSolver::newtonDirection(const QpProblem& pb) {
   const Eigen::VectorXd& s = *s_;
   const Eigen::VectorXd& l = *l_;
-  w_ = rc_.cwiseQuotient(s) - D_.cwiseProduct(rp_);  // minus (D rp - S^{-1} rc)
-  rhs_ = -rd_;
-  pb.multiplyTransposeAdd(w_, rhs_);
-  linear_->solve(rhs_.data(), dy_.data());
-  // Iterative refinement against the unregularised K = H + A'DA, applied as products: the error e = K dy - rhs
-  // of the reduced solve is exactly what the step adds to the dual residual (dlambda below is eliminated
-  // through D, whose entries reach 1e20 near the solution), so it is driven down here.
+  r1_ = -rd_;
+  r2_ = rc_.cwiseQuotient(l) - rp_;
+  solveReduced(pb, r1_, r2_, dy_, dl_);
   for (int k = 0; k < kRefinementSteps; ++k) {
+    e1_ = r1_ - pb.H.cwiseProduct(dy_);
+    pb.multiplyTransposeAdd(-dl_, e1_);
     pb.multiply(dy_, ay_);
-    w_ = D_.cwiseProduct(ay_);
-    refine_ = pb.H.cwiseProduct(dy_) - rhs_;
-    pb.multiplyTransposeAdd(w_, refine_);
-    if (refine_.lpNorm<Eigen::Infinity>() <= refinementTarget_) break;
-    linear_->solve(refine_.data(), refine_.data());
-    dy_ -= refine_;
+    e2_ = r2_ - ay_ + s.cwiseQuotient(l).cwiseProduct(dl_);
+    if (std::max(infNorm(e1_) / fNorm_, infNorm(e2_)) <= refinementTarget_) break;
+    solveReduced(pb, e1_, e2_, cy_, cl_);
+    dy_ += cy_;
+    dl_ += cl_;
   }
   pb.multiply(dy_, ay_);
   ds_ = -rp_ - ay_;
-  dl_ = -(rc_ + l.cwiseProduct(ds_)).cwiseQuotient(s);
 }
 
 double InteriorPointSolver::maxStep() const {
@@ -160,6 +174,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   const auto t0 = Clock::now();
   SolveInfo info;
   const int n = pb.n, m = pb.rows();
+  solves_ = 0;
   info.rows = m;
   info.unknowns = n;
   preparePattern(pb, info);
@@ -173,7 +188,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   Eigen::VectorXd& y = sol.y;
   Eigen::VectorXd& s = sol.s;
   Eigen::VectorXd& l = sol.lambda;
-  D_.setOnes(m);
+  Dreg_.setOnes(m);
   rd_.setZero(n);
   rp_.setZero(m);
   rc_.setZero(m);
@@ -185,7 +200,16 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   dl_.setZero(m);
   dsAff_.setZero(m);
   dlAff_.setZero(m);
-  refine_.setZero(n);
+  r1_.setZero(n);
+  e1_.setZero(n);
+  cy_.setZero(n);
+  r2_.setZero(m);
+  e2_.setZero(m);
+  cl_.setZero(m);
+  keepDy_.setZero(n);
+  keepDs_.setZero(m);
+  keepDl_.setZero(m);
+  keepRc_.setZero(m);
 
   const auto factorTimed = [&]() {
     const auto tf = Clock::now();
@@ -197,6 +221,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   };
   const auto finish = [&](SolverStatus status) {
     info.status = status;
+    info.solves = solves_;
     info.solveSeconds = secondsSince(t0);
     return info;
   };
@@ -233,7 +258,9 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
     l = l.cwiseMax(floor);
   }
 
+  int stalled = 0;
   const double fNorm = 1.0 + infNorm(pb.f);
+  fNorm_ = fNorm;
   for (int it = 0;; ++it) {
     // Residuals and termination (eq. 52), on the scaled problem.
     pb.multiply(y, ay_);
@@ -241,9 +268,12 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
     rd_ = pb.H.cwiseProduct(y) - pb.f;
     pb.multiplyTransposeAdd(l, rd_);
     const double mu = s.dot(l) / m;
+    // Complementarity relative to the mean force (1 + mean lambda): the force-weighted mean gap of the
+    // contacts in mean radii, when forces exceed the force scale.
+    const double relativeGap = mu / (1.0 + l.sum() / m);
     info.primalResidual = infNorm(rp_);
     info.dualResidual = infNorm(rd_) / fNorm;
-    info.complementarity = mu;
+    info.complementarity = relativeGap;
     info.residual = std::max({info.primalResidual, info.dualResidual, info.complementarity});
     info.residualHistory.push_back(info.residual);
     info.iterations = it;
@@ -254,8 +284,8 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
     if (it == settings_.maxIterations) return finish(SolverStatus::MaxIterations);
 
     // The reduced solve must not add more than a small fraction of the dual tolerance to rd.
-    refinementTarget_ = 1e-2 * std::min(settings_.tolerance, info.dualResidual) * fNorm;
-    D_ = l.cwiseQuotient(s);
+    refinementTarget_ = 0.1 * std::min(settings_.tolerance, info.residual);
+    Dreg_ = (s.cwiseQuotient(l).array() + settings_.dualRegularization).inverse().matrix();
     assembleK(pb);
     if (!factorTimed()) return finish(SolverStatus::NumericalError);
 
@@ -265,6 +295,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
       const double alphaAff = std::min(1.0, maxStep());
       const double muAff = (s + alphaAff * ds_).dot(l + alphaAff * dl_) / m;
       const double sigma = std::pow(std::max(muAff, 0.0) / mu, 3);
+      lastSigma_ = sigma;
       dsAff_ = ds_;
       dlAff_ = dl_;
       // Corrector (eq. 54): second-order term and centring.
@@ -275,8 +306,43 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
       rc_.array() -= 0.5 * mu;  // eq. (48) with gamma = 0.5/m
     }
     newtonDirection(pb);
-    const double alpha = std::min(1.0, settings_.stepFraction * maxStep());
+    double alphaMax = maxStep();
+    double sigmaMu = settings_.predictorCorrector ? lastSigma_ * mu : 0.5 * mu;
+    // Gondzio's centrality correctors: push the products s_r lambda_r at a longer trial step back into
+    // [0.1, 10] sigma mu. Each costs one solve with the same factorisation and is kept only if it lengthens
+    // the step.
+    for (int k = 0; k < settings_.centralityCorrectors && alphaMax < 1.0; ++k) {
+      const double trial = std::min(1.0, 1.5 * alphaMax + 0.1);
+      keepDy_ = dy_;
+      keepDs_ = ds_;
+      keepDl_ = dl_;
+      keepRc_ = rc_;
+      const double lo = 0.1 * sigmaMu, hi = 10.0 * sigmaMu;
+      for (int r = 0; r < m; ++r) {
+        const double v = (s[r] + trial * ds_[r]) * (l[r] + trial * dl_[r]);
+        double t = 0.0;
+        if (v < lo) t = lo - v;
+        else if (v > hi) t = std::max(hi - v, -hi);
+        rc_[r] -= t;
+      }
+      newtonDirection(pb);
+      const double alphaNew = maxStep();
+      if (alphaNew >= 1.01 * alphaMax) {
+        alphaMax = alphaNew;
+      } else {
+        dy_ = keepDy_;
+        ds_ = keepDs_;
+        dl_ = keepDl_;
+        rc_ = keepRc_;
+        break;
+      }
+    }
+    const double alpha = std::min(1.0, settings_.stepFraction * alphaMax);
     info.stepLengths.push_back(alpha);
+    // No progress for three iterations: the directions are no longer accurate enough to move (a loss of
+    // precision, not a property of the problem).
+    stalled = alpha < kStallStep ? stalled + 1 : 0;
+    if (stalled >= 3) return finish(SolverStatus::NumericalError);
     y += alpha * dy_;
     s += alpha * ds_;
     l += alpha * dl_;

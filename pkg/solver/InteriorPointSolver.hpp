@@ -45,6 +45,8 @@ class InteriorPointSolver {
   void preparePattern(const QpProblem& problem, SolveInfo& info);
   void assembleK(const QpProblem& problem);
   void newtonDirection(const QpProblem& problem);
+  void solveReduced(const QpProblem& problem, const Eigen::VectorXd& r1, const Eigen::VectorXd& r2,
+                    Eigen::VectorXd& dy, Eigen::VectorXd& dl);
   double maxStep() const;
 
   SolverSettings settings_;
@@ -61,21 +63,33 @@ class InteriorPointSolver {
 
   // Iteration workspace (sizes: n unknowns, m rows).
   Eigen::VectorXd kValues_;  ///< (nnz of K) values in pattern order
-  Eigen::VectorXd D_;        ///< (m) lambda / s
+  Eigen::VectorXd Dreg_;     ///< (m) 1 / (s / lambda + rho): the regularised D of the factorised K
   Eigen::VectorXd rd_;       ///< (n) dual residual H y - f + A' lambda
   Eigen::VectorXd rp_;       ///< (m) primal residual A y + s - g
   Eigen::VectorXd rc_;       ///< (m) complementarity right-hand side
-  Eigen::VectorXd w_;        ///< (m) rc / s - D rp
+  Eigen::VectorXd w_;        ///< (m) D~ r2
+  Eigen::VectorXd r1_;       ///< (n) -rd
+  Eigen::VectorXd r2_;       ///< (m) -rp + rc / lambda
+  Eigen::VectorXd e1_;       ///< (n) refinement residual, first block
+  Eigen::VectorXd e2_;       ///< (m) refinement residual, second block
+  Eigen::VectorXd cy_;       ///< (n) refinement correction
+  Eigen::VectorXd cl_;       ///< (m) refinement correction
   Eigen::VectorXd rhs_;      ///< (n) Newton right-hand side
   Eigen::VectorXd ay_;       ///< (m) A y or A dy
   Eigen::VectorXd dy_;       ///< (n) direction
-  Eigen::VectorXd refine_;   ///< (n) residual / correction of iterative refinement
   Eigen::VectorXd ds_;       ///< (m) direction
   Eigen::VectorXd dl_;       ///< (m) direction
   Eigen::VectorXd dsAff_;    ///< (m) affine direction, kept for Mehrotra's second-order term
   Eigen::VectorXd dlAff_;    ///< (m)
   // Current iterate, referenced from the caller's QpSolution during solve().
-  double refinementTarget_ = 0.0;  ///< iterative refinement stops below this |K dy - rhs|_inf
+  Eigen::VectorXd keepDy_;   ///< (n) direction before a centrality corrector
+  Eigen::VectorXd keepDs_;   ///< (m)
+  Eigen::VectorXd keepDl_;   ///< (m)
+  Eigen::VectorXd keepRc_;   ///< (m)
+  double lastSigma_ = 0.0;   ///< Mehrotra's centring parameter of the current iteration
+  double refinementTarget_ = 0.0;  ///< iterative refinement stops below this scaled residual
+  double fNorm_ = 1.0;             ///< 1 + |f|_inf
+  int solves_ = 0;                 ///< triangular solve pairs of the current solve
   Eigen::VectorXd* y_ = nullptr;
   Eigen::VectorXd* s_ = nullptr;
   Eigen::VectorXd* l_ = nullptr;

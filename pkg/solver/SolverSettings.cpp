@@ -22,6 +22,10 @@ void validate(const SolverSettings& s) {
   require(s.maxIterations >= 1, "maxIterations", s.maxIterations, "[1, inf)");
   require(s.stepFraction > 0 && s.stepFraction < 1, "stepFraction", s.stepFraction, "(0, 1)");
   require(s.regularization >= 0 && s.regularization <= 1e-2, "regularization", s.regularization, "[0, 1e-2]");
+  require(s.dualRegularization >= 0 && s.dualRegularization <= 1e-4, "dualRegularization",
+          s.dualRegularization, "[0, 1e-4]");
+  require(s.centralityCorrectors >= 0 && s.centralityCorrectors <= 10, "centralityCorrectors",
+          s.centralityCorrectors, "[0, 10]");
   require(s.divergenceBound > 1, "divergenceBound", s.divergenceBound, "(1, inf)");
 }
 

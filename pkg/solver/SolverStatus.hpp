@@ -19,6 +19,7 @@ struct SolveInfo {
   SolverStatus status = SolverStatus::NumericalError;
   int iterations = 0;                   ///< interior-point iterations done
   int factorizations = 0;               ///< numeric factorisations done (iterations + the initial point)
+  int solves = 0;                       ///< forward/back substitution pairs (directions, refinement)
   double residual = 0.0;                ///< final scaled KKT residual: max of the three below
   double primalResidual = 0.0;          ///< final scaled ||A y + s - g||_inf / (1 + ||g||_inf)
   double dualResidual = 0.0;            ///< final scaled ||H y - f + A' lambda||_inf / (1 + ||f||_inf)
