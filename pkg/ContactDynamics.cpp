@@ -32,7 +32,7 @@ void ContactDynamics::setSettings(const StepSettings& settings) {
   validateSettings(settings);
   const SolverSettings& a = settings.solver;
   const SolverSettings* b = solver_ ? &solver_->settings() : nullptr;
-  const bool same = b && a.tolerance == b->tolerance && a.maxIterations == b->maxIterations &&
+  const bool same = b && a.tolerance == b->tolerance && a.acceptableTolerance == b->acceptableTolerance && a.maxIterations == b->maxIterations &&
                     a.stepFraction == b->stepFraction && a.regularization == b->regularization &&
                     a.dualRegularization == b->dualRegularization &&
                     a.predictorCorrector == b->predictorCorrector &&
@@ -119,7 +119,7 @@ StepResult ContactDynamics::step(const Scene& scene) {
 
   if (solved) {
     // New state, eq. (4): v = (dx/dt - (1 - theta) v0) / theta for unknown DOFs (static: v = dx/dt);
-    // prescribed DOFs keep their velocity; rotations locked by the model end with zero spin.
+    // blocked DOFs keep their velocity; rotations locked by the model end with zero spin.
     const int nd = static_cast<int>(scene.discs.size());
     result.discs.resize(nd);
     const bool dynamic = s.mode == StepMode::Dynamic;
@@ -132,10 +132,11 @@ StepResult ContactDynamics::step(const Scene& scene) {
       for (int k = 0; k < 3; ++k) {
         const double v0 = k < 2 ? d.vel[k] : d.angVel;
         double v = v0;
-        if (as.unknown[i][k] >= 0)
+        const bool freeRotation = k == 2 && (d.blocked & kDofRot) == 0;
+        if (freeRotation && s.model == ContactModel::RotationsLocked)
+          v = 0.0;
+        else if (as.unknown[i][k] >= 0 || freeRotation)  // unknown, or a ballistic frictionless rotation
           v = dynamic ? (dx[k] / s.dt - (1.0 - s.theta) * v0) / s.theta : dx[k] / s.dt;
-        else if (k == 2 && (d.blocked & kDofRot) == 0)
-          v = 0.0;  // ContactModel::RotationsLocked
         if (k < 2)
           o.vel[k] = v;
         else

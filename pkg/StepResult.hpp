@@ -43,7 +43,7 @@ struct DiscState {
 
 struct StepResult {
   SolveInfo solve;                      ///< status, iterations, residuals, factorisations, timings
-  std::vector<DiscState> discs;         ///< (discs) new state; filled only when solve.status is Solved
+  std::vector<DiscState> discs;         ///< (discs) new state; filled only when solved()
   std::vector<Vec2> wallPoints;         ///< (walls) new wall points
   std::vector<ContactResult> contacts;  ///< all potential contacts (forces zero unless solved)
   int potentialContacts = 0;
@@ -54,7 +54,10 @@ struct StepResult {
   double stepSeconds = 0.0;             ///< whole step
   double lengthScale = 0.0;             ///< scales of the solver's non-dimensionalised problem
   double forceScale = 0.0;
-  bool solved() const { return solve.status == SolverStatus::Solved; }
+  /// Solved, or AlmostSolved (a usable best iterate above the tolerance, see SolverSettings).
+  bool solved() const {
+    return solve.status == SolverStatus::Solved || solve.status == SolverStatus::AlmostSolved;
+  }
 };
 
 }  // namespace gcd

@@ -6,8 +6,17 @@
 namespace gcd {
 namespace {
 
+// Rotation is no unknown when blocked, locked by the model, or free of contact torques (frictionless).
 bool rotationPrescribed(const Disc& d, ContactModel model) {
-  return (d.blocked & kDofRot) != 0 || model == ContactModel::RotationsLocked;
+  return (d.blocked & kDofRot) != 0 || model != ContactModel::Rolling;
+}
+
+// Prescribed rotation over the step: a blocked one spins at angVel, a locked one not at all, and a
+// frictionless one ballistically under its external torque (eq. 26 with q = 0; none in the static limit).
+double prescribedRotation(const Disc& d, const StepSettings& s) {
+  if (d.blocked & kDofRot) return s.dt * d.angVel;
+  if (s.model != ContactModel::Frictionless || s.mode == StepMode::Static) return 0.0;
+  return s.dt * d.angVel + s.theta * s.dt * s.dt * d.torque / d.inertia;
 }
 
 }  // namespace
@@ -99,7 +108,7 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
       }
     }
     if (rotationPrescribed(d, s.model)) {
-      as.prescribed[i][2] = (d.blocked & kDofRot) ? s.dt * d.angVel : 0.0;
+      as.prescribed[i][2] = prescribedRotation(d, s);
     } else {
       as.unknown[i][2] = static_cast<int>(as.dofScale.size());
       as.dofScale.push_back(1.0);

@@ -2,8 +2,8 @@
 // and its potential contacts, non-dimensionalised for the interior-point solver.
 //
 // Unknowns: the free DOFs of every disc, y = (dx, dy, dphi) (FORMULATION.md conventions). Prescribed DOFs
-// (blocked ones, moving with vel * dt; rotations under ContactModel::RotationsLocked, fixed) and wall motions
-// are constants moved to the right-hand side.
+// (blocked ones, moving with vel * dt; rotations under ContactModel::RotationsLocked, fixed; rotations of
+// frictionless discs, ballistic) and wall motions are constants moved to the right-hand side.
 //
 // Scaling: lengths in L = mean radius, rotations in radians, forces in F (dynamic: the larger of the mean
 // m-bar L and the mean external force; static: the mean external force, 1 if none). A scaled unknown

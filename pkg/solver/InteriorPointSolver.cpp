@@ -12,6 +12,7 @@ namespace gcd {
 const char* toString(SolverStatus status) {
   switch (status) {
     case SolverStatus::Solved: return "solved";
+    case SolverStatus::AlmostSolved: return "almost solved";
     case SolverStatus::MaxIterations: return "max iterations";
     case SolverStatus::InfeasibleOrUnbounded: return "infeasible or unbounded";
     case SolverStatus::NumericalError: return "numerical error";
@@ -28,6 +29,7 @@ double secondsSince(Clock::time_point t0) {
 
 constexpr int kRefinementSteps = 6;  // at most, per direction; usually 0-2
 constexpr double kStallStep = 1e-8;
+constexpr double kLoadFloor = 1e-6;
 
 double infNorm(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
 
@@ -150,7 +152,7 @@ void InteriorPointSolver::newtonDirection(const QpProblem& pb) {
     pb.multiplyTransposeAdd(-dl_, e1_);
     pb.multiply(dy_, ay_);
     e2_ = r2_ - ay_ + s.cwiseQuotient(l).cwiseProduct(dl_);
-    if (std::max(infNorm(e1_) / fNorm_, infNorm(e2_)) <= refinementTarget_) break;
+    if (std::max(infNorm(e1_) / dualScale_, infNorm(e2_)) <= refinementTarget_) break;
     solveReduced(pb, e1_, e2_, cy_, cl_);
     dy_ += cy_;
     dl_ += cl_;
@@ -201,11 +203,15 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   dsAff_.setZero(m);
   dlAff_.setZero(m);
   r1_.setZero(n);
+  atl_.setZero(n);
   e1_.setZero(n);
   cy_.setZero(n);
   r2_.setZero(m);
   e2_.setZero(m);
   cl_.setZero(m);
+  bestY_.setZero(n);
+  bestS_.setZero(m);
+  bestL_.setZero(m);
   keepDy_.setZero(n);
   keepDs_.setZero(m);
   keepDl_.setZero(m);
@@ -219,7 +225,24 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
     info.factorNnz = linear_->factorNnz();
     return ok;
   };
+  // Best iterate so far (lowest residual): returned when the loop ends without convergence, as Solved or
+  // AlmostSolved if it meets the tolerance or the acceptable tolerance (paper 4.5: a stalled iteration
+  // often holds a useful solution).
+  double best = std::numeric_limits<double>::infinity();
+  double bestPrimal = 0.0, bestDual = 0.0, bestComp = 0.0;
   const auto finish = [&](SolverStatus status) {
+    const bool recoverable = status == SolverStatus::MaxIterations || status == SolverStatus::NumericalError;
+    if (recoverable && best < info.residual) {
+      y = bestY_;
+      s = bestS_;
+      l = bestL_;
+      info.residual = best;
+      info.primalResidual = bestPrimal;
+      info.dualResidual = bestDual;
+      info.complementarity = bestComp;
+    }
+    if (recoverable && info.residual <= settings_.tolerance) status = SolverStatus::Solved;
+    else if (recoverable && info.residual <= settings_.acceptableTolerance) status = SolverStatus::AlmostSolved;
     info.status = status;
     info.solves = solves_;
     info.solveSeconds = secondsSince(t0);
@@ -235,7 +258,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   linear_->solve(rhs_.data(), y.data());
   if (m == 0) {
     rd_ = pb.H.cwiseProduct(y) - pb.f;
-    info.dualResidual = info.residual = infNorm(rd_) / (1.0 + infNorm(pb.f));
+    info.dualResidual = info.residual = infNorm(rd_) / std::max(infNorm(pb.f), kLoadFloor);
     info.residualHistory.push_back(info.residual);
     if (!std::isfinite(info.residual)) return finish(SolverStatus::NumericalError);
     return finish(info.residual <= settings_.tolerance ? SolverStatus::Solved
@@ -259,26 +282,40 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   }
 
   int stalled = 0;
-  const double fNorm = 1.0 + infNorm(pb.f);
-  fNorm_ = fNorm;
+  // Force reference of the relative residuals: the largest generalised load (external plus inertial, in the
+  // force scale); floored so that a problem with no load at all is judged absolutely.
+  const double loadRef = std::max(infNorm(pb.f), kLoadFloor);
   for (int it = 0;; ++it) {
     // Residuals and termination (eq. 52), on the scaled problem.
     pb.multiply(y, ay_);
     rp_ = ay_ + s - pb.g;
-    rd_ = pb.H.cwiseProduct(y) - pb.f;
-    pb.multiplyTransposeAdd(l, rd_);
+    atl_.setZero();
+    pb.multiplyTransposeAdd(l, atl_);
+    rd_ = pb.H.cwiseProduct(y) - pb.f + atl_;
     const double mu = s.dot(l) / m;
-    // Complementarity relative to the mean force (1 + mean lambda): the force-weighted mean gap of the
-    // contacts in mean radii, when forces exceed the force scale.
-    const double relativeGap = mu / (1.0 + l.sum() / m);
+    // Complementarity relative to the force level (mean multiplier plus the load reference): once contact
+    // forces dominate it is the force-weighted mean gap of the contacts, in mean radii, and s' lambda (the
+    // duality gap between the displacement problem (33) and the force problem (34) at a feasible point)
+    // relative to the work of all forces over one mean radius.
+    const double relativeGap = mu / (l.sum() / m + loadRef);
     info.primalResidual = infNorm(rp_);
-    info.dualResidual = infNorm(rd_) / fNorm;
+    dualScale_ = std::max(loadRef, infNorm(atl_));
+    info.dualResidual = infNorm(rd_) / dualScale_;
     info.complementarity = relativeGap;
     info.residual = std::max({info.primalResidual, info.dualResidual, info.complementarity});
     info.residualHistory.push_back(info.residual);
     info.iterations = it;
     if (!std::isfinite(info.residual)) return finish(SolverStatus::NumericalError);
     if (info.residual <= settings_.tolerance) return finish(SolverStatus::Solved);
+    if (info.residual < best) {
+      best = info.residual;
+      bestPrimal = info.primalResidual;
+      bestDual = info.dualResidual;
+      bestComp = info.complementarity;
+      bestY_ = y;
+      bestS_ = s;
+      bestL_ = l;
+    }
     if (infNorm(y) > settings_.divergenceBound || infNorm(l) > settings_.divergenceBound)
       return finish(SolverStatus::InfeasibleOrUnbounded);
     if (it == settings_.maxIterations) return finish(SolverStatus::MaxIterations);

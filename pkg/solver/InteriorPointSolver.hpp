@@ -65,6 +65,7 @@ class InteriorPointSolver {
   Eigen::VectorXd kValues_;  ///< (nnz of K) values in pattern order
   Eigen::VectorXd Dreg_;     ///< (m) 1 / (s / lambda + rho): the regularised D of the factorised K
   Eigen::VectorXd rd_;       ///< (n) dual residual H y - f + A' lambda
+  Eigen::VectorXd atl_;      ///< (n) A' lambda
   Eigen::VectorXd rp_;       ///< (m) primal residual A y + s - g
   Eigen::VectorXd rc_;       ///< (m) complementarity right-hand side
   Eigen::VectorXd w_;        ///< (m) D~ r2
@@ -82,13 +83,16 @@ class InteriorPointSolver {
   Eigen::VectorXd dsAff_;    ///< (m) affine direction, kept for Mehrotra's second-order term
   Eigen::VectorXd dlAff_;    ///< (m)
   // Current iterate, referenced from the caller's QpSolution during solve().
+  Eigen::VectorXd bestY_;    ///< (n) iterate with the lowest residual
+  Eigen::VectorXd bestS_;    ///< (m)
+  Eigen::VectorXd bestL_;    ///< (m)
   Eigen::VectorXd keepDy_;   ///< (n) direction before a centrality corrector
   Eigen::VectorXd keepDs_;   ///< (m)
   Eigen::VectorXd keepDl_;   ///< (m)
   Eigen::VectorXd keepRc_;   ///< (m)
   double lastSigma_ = 0.0;   ///< Mehrotra's centring parameter of the current iteration
   double refinementTarget_ = 0.0;  ///< iterative refinement stops below this scaled residual
-  double fNorm_ = 1.0;             ///< 1 + |f|_inf
+  double dualScale_ = 1.0;         ///< force reference of the dual residual this iteration
   int solves_ = 0;                 ///< triangular solve pairs of the current solve
   Eigen::VectorXd* y_ = nullptr;
   Eigen::VectorXd* s_ = nullptr;

@@ -19,6 +19,8 @@ void require(bool ok, const char* name, double value, const char* range) {
 
 void validate(const SolverSettings& s) {
   require(s.tolerance > 0 && s.tolerance < 1, "tolerance", s.tolerance, "(0, 1)");
+  require(s.acceptableTolerance >= s.tolerance && s.acceptableTolerance < 1, "acceptableTolerance",
+          s.acceptableTolerance, "[tolerance, 1)");
   require(s.maxIterations >= 1, "maxIterations", s.maxIterations, "[1, inf)");
   require(s.stepFraction > 0 && s.stepFraction < 1, "stepFraction", s.stepFraction, "(0, 1)");
   require(s.regularization >= 0 && s.regularization <= 1e-2, "regularization", s.regularization, "[0, 1e-2]");

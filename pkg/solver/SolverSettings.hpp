@@ -4,10 +4,15 @@
 namespace gcd {
 
 struct SolverSettings {
-  /// Convergence tolerance on the scaled KKT residual (eq. 52): primal, dual and complementarity residuals
-  /// of the internally non-dimensionalised problem (lengths in mean radii, forces in the problem's force
-  /// scale). The paper's 1e-6 by default. Range (0, 1).
+  /// Convergence tolerance on the KKT residuals (eq. 52) of the internally non-dimensionalised problem:
+  /// penetration (primal residual) in mean radii, force imbalance (dual residual) relative to the largest
+  /// load or contact force, and complementarity (the force-weighted mean gap of loaded contacts, in mean
+  /// radii). The paper's 1e-6 by default. Range (0, 1).
   double tolerance = 1e-6;
+  /// A solve that stalls or runs out of iterations returns its best iterate; below this residual it is
+  /// AlmostSolved (usable: the paper's 4.5 accepts such steps), above it the failure status. Range
+  /// [tolerance, 1).
+  double acceptableTolerance = 1e-4;
   /// Maximum number of interior-point iterations (each one numeric factorisation). Range >= 1.
   int maxIterations = 50;
   /// Fraction of the step to the boundary of the positive orthant / cone (the paper's theta ~ 0.9 in

@@ -7,6 +7,7 @@ namespace gcd {
 
 enum class SolverStatus {
   Solved,                 ///< KKT residuals below tolerance
+  AlmostSolved,           ///< stalled or out of iterations, best iterate below SolverSettings::acceptableTolerance
   MaxIterations,          ///< iteration limit reached before convergence
   InfeasibleOrUnbounded,  ///< iterates diverge: no admissible motion (infeasible) or a mechanism (unbounded)
   NumericalError,         ///< factorisation failed or a NaN appeared
@@ -21,9 +22,11 @@ struct SolveInfo {
   int factorizations = 0;               ///< numeric factorisations done (iterations + the initial point)
   int solves = 0;                       ///< forward/back substitution pairs (directions, refinement)
   double residual = 0.0;                ///< final scaled KKT residual: max of the three below
-  double primalResidual = 0.0;          ///< final scaled ||A y + s - g||_inf / (1 + ||g||_inf)
-  double dualResidual = 0.0;            ///< final scaled ||H y - f + A' lambda||_inf / (1 + ||f||_inf)
-  double complementarity = 0.0;         ///< final scaled s' lambda / rows
+  double primalResidual = 0.0;          ///< final ||A y + s - g||_inf (scaled: in mean radii)
+  double dualResidual = 0.0;            ///< final ||H y - f + A' lambda||_inf / max(||f||_inf, ||A' lambda||_inf)
+  /// final complementarity: the larger of (s' lambda / m) / (mean lambda + ||f||_inf) and the duality gap
+  /// s' lambda / ||f||_1 (scaled: relative to the work of the loads over one mean radius)
+  double complementarity = 0.0;
   std::vector<double> residualHistory;  ///< residual at the start of each iteration, and the final one
   std::vector<double> stepLengths;      ///< step length of each iteration
   double analyseSeconds = 0.0;          ///< symbolic analysis (0 when reused from the previous solve)

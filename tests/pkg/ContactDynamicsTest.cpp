@@ -1,0 +1,181 @@
+// Whole steps on random dense packings: optimality conditions checked independently of the solver, zero
+// duality gap between the displacement problem (33) and the force problem (34), determinism, and failure
+// handling.
+#include "TestScenes.hpp"
+
+#include "InputError.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+namespace gcd::test {
+namespace {
+
+StepSettings packingSettings(double dt = 0.08) {
+  StepSettings s;
+  s.dt = dt;
+  s.gravity = Vec2(0, -9.81);
+  return s;
+}
+
+class RandomPacking : public ::testing::TestWithParam<int> {};
+
+TEST_P(RandomPacking, SatisfiesKktConeAndNonPenetrationWithZeroDualityGap) {
+  const int n = GetParam();
+  for (std::uint64_t seed : {1u, 2u}) {
+    const Scene scene = randomPacking(n, seed, 1.0);
+    const StepSettings s = packingSettings();
+    ContactDynamics dyn(s);
+    const StepResult r = dyn.step(scene);
+    ASSERT_EQ(r.solve.status, SolverStatus::Solved) << n << " discs, residual " << r.solve.residual;
+    EXPECT_LE(r.solve.residual, s.solver.tolerance);
+    EXPECT_GT(r.activeContacts, n / 2);  // a loaded packing, not a gas
+    const KktReport k = checkKkt(scene, s, r);
+    EXPECT_LT(k.equilibrium, 1e-5) << k.worst;
+    EXPECT_LT(k.penetration, 1e-5);
+    EXPECT_LT(k.cone, 1e-9);
+    EXPECT_LT(k.complementarity, 1e-4);
+    // Zero duality gap, relative to the work of all forces (loads f-bar and contact forces) over a mean
+    // radius.
+    const auto [primal, dual] = primalDualObjectives(scene, s, r);
+    double contactForces = 0.0;
+    for (const ContactResult& c : r.contacts) contactForces += c.p;
+    const double work = loadWork(scene, s, r.lengthScale) + contactForces * r.lengthScale;
+    EXPECT_NEAR(primal, dual, 10 * s.solver.tolerance * work) << "primal " << primal << " dual " << dual;
+    // The state actually reached does not interpenetrate beyond the tolerance either.
+    for (const ContactResult& c : r.contacts) {
+      if (c.wall) continue;
+      const double gapAfter = (r.discs[c.indexB].pos - r.discs[c.indexA].pos).norm() -
+                              scene.discs[c.indexA].radius - scene.discs[c.indexB].radius;
+      EXPECT_GT(gapAfter, -2e-3 * r.lengthScale) << "discs " << c.a << ", " << c.b;  // linearisation (eq. 7)
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Sizes, RandomPacking, ::testing::Values(100, 500, 2000));
+
+TEST(ContactDynamics, RotationsLockedAndFrictionlessAlsoSatisfyKkt) {
+  const Scene scene = randomPacking(300, 5, 1.0);
+  for (ContactModel model : {ContactModel::RotationsLocked, ContactModel::Frictionless}) {
+    StepSettings s = packingSettings();
+    s.model = model;
+    ContactDynamics dyn(s);
+    const StepResult r = dyn.step(scene);
+    ASSERT_TRUE(r.solved());
+    const KktReport k = checkKkt(scene, s, r);
+    EXPECT_LT(k.equilibrium, 1e-5) << k.worst;
+    EXPECT_LT(k.penetration, 1e-5);
+    EXPECT_LT(k.cone, 1e-9);
+    for (size_t i = 0; i < scene.discs.size(); ++i) {
+      if (model == ContactModel::RotationsLocked) {
+        EXPECT_EQ(r.discs[i].angVel, 0.0);
+      } else {
+        EXPECT_DOUBLE_EQ(r.discs[i].angVel, scene.discs[i].angVel);  // ballistic, to round-off
+      }
+    }
+  }
+}
+
+TEST(ContactDynamics, DenseAndSparseFactorisationsAgree) {
+  const Scene scene = randomPacking(120, 4, 1.0);
+  StepSettings s = packingSettings();
+  s.solver.tolerance = 1e-9;
+  StepSettings sd = s;
+  sd.solver.dense = true;
+  ContactDynamics sparse(s), dense(sd);
+  const StepResult a = sparse.step(scene);
+  const StepResult b = dense.step(scene);
+  ASSERT_TRUE(a.solved());
+  ASSERT_TRUE(b.solved());
+  for (size_t i = 0; i < scene.discs.size(); ++i) EXPECT_LT((a.discs[i].pos - b.discs[i].pos).norm(), 1e-7);
+  double pMax = 0.0;
+  for (const ContactResult& c : a.contacts) pMax = std::max(pMax, c.p);
+  for (size_t c = 0; c < a.contacts.size(); ++c) EXPECT_NEAR(a.contacts[c].p, b.contacts[c].p, 1e-5 * pMax);
+}
+
+bool bitIdentical(const StepResult& a, const StepResult& b) {
+  if (a.discs.size() != b.discs.size() || a.contacts.size() != b.contacts.size()) return false;
+  for (size_t i = 0; i < a.discs.size(); ++i) {
+    const DiscState &x = a.discs[i], &y = b.discs[i];
+    if (std::memcmp(x.pos.data(), y.pos.data(), sizeof(double) * 2) != 0 || x.angle != y.angle ||
+        std::memcmp(x.vel.data(), y.vel.data(), sizeof(double) * 2) != 0 || x.angVel != y.angVel)
+      return false;
+  }
+  for (size_t c = 0; c < a.contacts.size(); ++c)
+    if (a.contacts[c].p != b.contacts[c].p || a.contacts[c].q != b.contacts[c].q) return false;
+  return a.solve.iterations == b.solve.iterations;
+}
+
+TEST(ContactDynamics, SameInputGivesBitIdenticalOutput) {
+  Scene scene = randomPacking(400, 9, 1.0);
+  const StepSettings s = packingSettings();
+  ContactDynamics first(s), second(s);
+  Scene other = scene;
+  for (int step = 0; step < 3; ++step) {
+    const StepResult a = first.step(scene);
+    const StepResult again = first.step(scene);  // same object, reused symbolic factorisation
+    const StepResult b = second.step(other);
+    ASSERT_TRUE(a.solved());
+    EXPECT_TRUE(bitIdentical(a, again)) << "step " << step;
+    EXPECT_TRUE(bitIdentical(a, b)) << "step " << step;
+    EXPECT_TRUE(again.solve.symbolicReused);
+    ContactDynamics::apply(a, scene);
+    ContactDynamics::apply(b, other);
+  }
+}
+
+TEST(ContactDynamics, UnconvergedSolveReportsStatusAndChangesNothing) {
+  const Scene scene = randomPacking(200, 6, 1.0);
+  StepSettings s = packingSettings();
+  s.solver.maxIterations = 2;
+  ContactDynamics dyn(s);
+  Scene copy = scene;
+  const StepResult r = dyn.step(copy);
+  EXPECT_EQ(r.solve.status, SolverStatus::MaxIterations);
+  EXPECT_FALSE(r.solved());
+  EXPECT_TRUE(r.discs.empty());
+  EXPECT_GT(r.solve.residual, s.solver.tolerance);
+  EXPECT_THROW(ContactDynamics::apply(r, copy), std::logic_error);
+  for (size_t i = 0; i < scene.discs.size(); ++i) {
+    EXPECT_EQ(copy.discs[i].pos, scene.discs[i].pos);
+    EXPECT_EQ(copy.discs[i].vel, scene.discs[i].vel);
+  }
+}
+
+TEST(ContactDynamics, InfeasibleSqueezeIsReportedNotSolved) {
+  // A disc between two fixed walls closer than its diameter after the step: no admissible motion.
+  Scene scene;
+  scene.discs.push_back(makeDisc(0, Vec2(0.0, 0.0), 1.0));
+  scene.walls.push_back(makeWall(1, Vec2(-1.0, 0), Vec2(1, 0)));
+  scene.walls.push_back(makeWall(2, Vec2(1.0, 0), Vec2(-1, 0)));
+  scene.walls[1].vel = Vec2(-0.5, 0.0);  // closes the gap by 0.05 in one step
+  StepSettings s;
+  s.dt = 0.1;
+  ContactDynamics dyn(s);
+  const StepResult r = dyn.step(scene);
+  EXPECT_FALSE(r.solved());
+  EXPECT_NE(r.solve.status, SolverStatus::Solved);
+  EXPECT_TRUE(r.discs.empty());
+}
+
+TEST(ContactDynamics, DiagnosticsAreFilled) {
+  const Scene scene = randomPacking(300, 8, 0.2);
+  ContactDynamics dyn(packingSettings());
+  const StepResult r = dyn.step(scene);
+  ASSERT_TRUE(r.solved());
+  EXPECT_EQ(r.solve.factorizations, r.solve.iterations + 1);
+  EXPECT_EQ(static_cast<int>(r.solve.residualHistory.size()), r.solve.iterations + 1);
+  EXPECT_EQ(static_cast<int>(r.solve.stepLengths.size()), r.solve.iterations);
+  EXPECT_GT(r.solve.factorNnz, 0);
+  EXPECT_GT(r.solve.factorizationSeconds, 0.0);
+  EXPECT_EQ(r.potentialContacts, static_cast<int>(r.contacts.size()));
+  EXPECT_LE(r.solve.iterations, 30);
+  int counted = 0;
+  for (const ContactResult& c : r.contacts) counted += c.state != ContactState::Open;
+  EXPECT_EQ(counted, r.activeContacts);
+}
+
+}  // namespace
+}  // namespace gcd::test

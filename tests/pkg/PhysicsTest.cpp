@@ -1,0 +1,216 @@
+// Small physical problems with the answer written in the test (paper sections 2.7, 3.2; textbook rolling).
+#include "TestScenes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace gcd::test {
+namespace {
+
+StepSettings tightSettings(double dt, double theta = 1.0) {
+  StepSettings s;
+  s.dt = dt;
+  s.theta = theta;
+  s.solver.tolerance = 1e-10;
+  return s;
+}
+
+// Eqs. (16)-(18): momentum is conserved and the normal relative velocity is reversed with e = (1-theta)/theta.
+class HeadOnCollision : public ::testing::TestWithParam<double> {};
+
+TEST_P(HeadOnCollision, ConservesMomentumWithRestitutionFromTheta) {
+  const double theta = GetParam();
+  Scene scene;
+  scene.discs.push_back(makeDisc(10, Vec2(-1.0, 0.0), 1.0));
+  scene.discs.push_back(makeDisc(11, Vec2(1.0, 0.0), 1.0));  // touching: g0 = 0
+  scene.discs[0].vel = Vec2(5.0, 0.0);
+  scene.discs[1].vel = Vec2(-5.0, 0.0);
+  StepSettings s = tightSettings(0.1, theta);
+  ContactDynamics dyn(s);
+  const StepResult r = dyn.step(scene);
+  ASSERT_TRUE(r.solved()) << toString(r.solve.status);
+  const double m = scene.discs[0].mass;
+  const Vec2 momentum = m * r.discs[0].vel + m * r.discs[1].vel;
+  EXPECT_NEAR(momentum.x(), 0.0, 1e-12 * m * 5.0);
+  EXPECT_NEAR(momentum.y(), 0.0, 1e-12 * m * 5.0);
+  const double e = (1.0 - theta) / theta;
+  const double relBefore = scene.discs[0].vel.x() - scene.discs[1].vel.x();
+  const double relAfter = r.discs[0].vel.x() - r.discs[1].vel.x();
+  EXPECT_NEAR(relAfter, -e * relBefore, 1e-6 * std::abs(relBefore));
+  EXPECT_NEAR(r.discs[0].vel.y(), 0.0, 1e-9);
+  EXPECT_NEAR(r.discs[0].angVel, 0.0, 1e-9);
+  ASSERT_EQ(r.contacts.size(), 1u);
+  EXPECT_GT(r.contacts[0].p, 0.0);
+  EXPECT_NEAR(r.contacts[0].q, 0.0, 1e-9 * r.contacts[0].p);
+}
+
+INSTANTIATE_TEST_SUITE_P(Theta, HeadOnCollision, ::testing::Values(0.5, 2.0 / 3.0, 1.0));
+
+TEST(DiscOnFloor, CarriesItsWeightWithoutSlipOrPenetration) {
+  Scene scene;
+  scene.discs.push_back(makeDisc(0, Vec2(0.3, 0.5), 0.5, 2.0, std::atan(0.4)));
+  scene.walls.push_back(makeWall(1, Vec2(0, 0), Vec2(0, 1), std::atan(0.4)));
+  StepSettings s = tightSettings(0.05);
+  s.gravity = Vec2(0, -9.81);
+  ContactDynamics dyn(s);
+  const double mg = scene.discs[0].mass * 9.81;
+  for (int step = 0; step < 10; ++step) {
+    const StepResult r = dyn.step(scene);
+    ASSERT_TRUE(r.solved());
+    ASSERT_EQ(r.contacts.size(), 1u);
+    EXPECT_NEAR(r.contacts[0].p, mg, 1e-7 * mg);
+    EXPECT_NEAR(r.contacts[0].q, 0.0, 1e-7 * mg);
+    EXPECT_EQ(r.contacts[0].state, ContactState::Sticking);
+    EXPECT_NEAR(r.discs[0].pos.y(), 0.5, 1e-9);
+    EXPECT_NEAR(r.discs[0].pos.x(), 0.3, 1e-9);
+    EXPECT_NEAR(r.discs[0].vel.norm(), 0.0, 1e-8);
+    ContactDynamics::apply(r, scene);
+  }
+}
+
+TEST(DiscOnFloor, StaticLimitCarriesItsWeight) {
+  Scene scene;
+  scene.discs.push_back(makeDisc(0, Vec2(0.0, 0.5), 0.5, 2.0));
+  scene.walls.push_back(makeWall(1, Vec2(0, 0), Vec2(0, 1)));
+  StepSettings s = tightSettings(1.0);
+  s.mode = StepMode::Static;
+  s.gravity = Vec2(0, -9.81);
+  ContactDynamics dyn(s);
+  const StepResult r = dyn.step(scene);
+  ASSERT_TRUE(r.solved()) << toString(r.solve.status);
+  const double mg = scene.discs[0].mass * 9.81;
+  EXPECT_NEAR(r.contacts[0].p, mg, 1e-6 * mg);
+  EXPECT_NEAR(r.contacts[0].q, 0.0, 1e-6 * mg);
+  EXPECT_NEAR(r.discs[0].pos.y(), 0.5, 1e-6);
+}
+
+// A disc on a floor with gravity tilted by beta: the incline of the textbook.
+struct Incline {
+  Scene scene;
+  StepSettings settings;
+  double g = 9.81;
+  Incline(double beta, double mu) : settings(tightSettings(0.02)) {
+    scene.discs.push_back(makeDisc(0, Vec2(0.0, 0.25), 0.25, 3.0, std::atan(mu)));
+    scene.walls.push_back(makeWall(1, Vec2(0, 0), Vec2(0, 1), std::atan(mu)));
+    settings.gravity = Vec2(g * std::sin(beta), -g * std::cos(beta));
+  }
+};
+
+TEST(Incline, BelowThresholdRollsWithoutSlip) {
+  const double mu = 0.5, beta = 30.0 * kPi / 180.0;  // tan(beta) = 0.58 < mu (1 + m r^2 / J) = 1.5
+  Incline inc(beta, mu);
+  const Disc& d = inc.scene.discs[0];
+  const double a = inc.g * std::sin(beta) / (1.0 + d.inertia / (d.mass * d.radius * d.radius));
+  ContactDynamics dyn(inc.settings);
+  for (int step = 1; step <= 20; ++step) {
+    const StepResult r = dyn.step(inc.scene);
+    ASSERT_TRUE(r.solved());
+    const double t = step * inc.settings.dt;
+    EXPECT_NEAR(r.discs[0].vel.x(), a * t, 1e-6 * a * t) << "step " << step;
+    EXPECT_NEAR(r.discs[0].angVel * d.radius, -a * t, 1e-6 * a * t);  // rolling: v = -omega r
+    EXPECT_NEAR(r.discs[0].pos.y(), 0.25, 1e-8);                        // no lift-off
+    EXPECT_NEAR(r.contacts[0].slip, 0.0, 1e-8);
+    EXPECT_EQ(r.contacts[0].state, ContactState::Sticking);
+    EXPECT_LT(std::abs(r.contacts[0].q), mu * r.contacts[0].p);
+    ContactDynamics::apply(r, inc.scene);
+  }
+}
+
+TEST(Incline, AboveThresholdSlidesOnTheCone) {
+  const double mu = 0.2, beta = 40.0 * kPi / 180.0;  // tan(beta) = 0.84 > mu (1 + m r^2 / J) = 0.6
+  Incline inc(beta, mu);
+  const Disc& d = inc.scene.discs[0];
+  ContactDynamics dyn(inc.settings);
+  const StepResult r = dyn.step(inc.scene);
+  ASSERT_TRUE(r.solved());
+  const ContactResult& c = r.contacts[0];
+  const double dt = inc.settings.dt;
+  EXPECT_EQ(c.state, ContactState::Sliding);
+  EXPECT_NEAR(std::abs(c.q), mu * c.p, 1e-6 * c.p);  // the inactive row carries ~ tol * F L / slack
+  EXPECT_GT(std::abs(c.slip), 1e-6);
+  // Associated rule, eq. (20): the slip dilates the contact by mu |du_T| (g0 = 0 on this first step).
+  EXPECT_NEAR(c.closing, -mu * std::abs(c.slip), 1e-9);
+  // Newton for translation and rotation with the Coulomb force (theta = 1, from rest: a = v / dt).
+  EXPECT_NEAR(d.mass * r.discs[0].vel.x() / dt, d.mass * inc.g * std::sin(beta) - std::abs(c.q),
+              1e-6 * d.mass * inc.g);
+  EXPECT_NEAR(d.inertia * r.discs[0].angVel / dt, -std::abs(c.q) * d.radius, 1e-6 * d.mass * inc.g * d.radius);
+  // Sliding: the contact point moves, unlike rolling.
+  EXPECT_GT(r.discs[0].vel.x() + r.discs[0].angVel * d.radius, 1e-3);
+}
+
+// Section 3.2, Fig. 4: imposed tangential increments in the static limit dilate by mu du_T once.
+TEST(PaperSliding, QuasiStaticDilationLayerOnFirstIncrementOnly) {
+  const double mu = 0.4, du = 0.01;
+  Scene scene;
+  scene.discs.push_back(makeDisc(0, Vec2(0.0, 1.0), 1.0, 1.0, std::atan(mu)));
+  scene.discs[0].blocked = kDofX;
+  scene.discs[0].vel = Vec2(du, 0.0);  // dt = 1: du per increment
+  scene.walls.push_back(makeWall(1, Vec2(0, 0), Vec2(0, 1), std::atan(mu)));
+  StepSettings s = tightSettings(1.0);
+  s.mode = StepMode::Static;
+  s.model = ContactModel::RotationsLocked;
+  s.gravity = Vec2(0, -9.81);
+  ContactDynamics dyn(s);
+  for (int inc = 1; inc <= 5; ++inc) {
+    const StepResult r = dyn.step(scene);
+    ASSERT_TRUE(r.solved()) << toString(r.solve.status);
+    const double lift = r.discs[0].pos.y() - scene.discs[0].pos.y();
+    EXPECT_NEAR(lift, inc == 1 ? mu * du : 0.0, 1e-8) << "increment " << inc;
+    EXPECT_NEAR(r.discs[0].pos.y(), 1.0 + mu * du, 1e-8);
+    EXPECT_NEAR(r.contacts[0].p, scene.discs[0].mass * 9.81, 1e-6 * scene.discs[0].mass * 9.81);
+    ContactDynamics::apply(r, scene);
+  }
+}
+
+// Section 3.2, Fig. 5 and eqs. (22)-(23): a disc sliding at v_T inside the dilation layer g0.
+TEST(PaperSliding, DynamicLiftAndCriticalTimeStep) {
+  const double mu = 0.5, vT = 2.0, g0 = 0.01;
+  const double dtCritical = g0 / (mu * vT);  // eq. (23)
+  for (double factor : {0.5, 2.0, 4.0}) {
+    Scene scene;
+    scene.discs.push_back(makeDisc(0, Vec2(0.0, 1.0 + g0), 1.0, 1.0, std::atan(mu)));
+    scene.discs[0].vel = Vec2(vT, 0.0);
+    scene.walls.push_back(makeWall(1, Vec2(0, 0), Vec2(0, 1), std::atan(mu)));
+    StepSettings s = tightSettings(factor * dtCritical);
+    s.model = ContactModel::RotationsLocked;
+    s.contacts.minGap = 1.0;  // keep the wall a potential contact even below the critical step
+    ContactDynamics dyn(s);
+    const StepResult r = dyn.step(scene);
+    ASSERT_TRUE(r.solved());
+    const double lift = r.discs[0].pos.y() - scene.discs[0].pos.y();
+    const double expected = factor <= 1.0 ? 0.0 : (mu * vT * s.dt - g0) / (1.0 + mu * mu);  // eq. (22)
+    EXPECT_NEAR(lift, expected, 1e-8) << "dt / dt_cr = " << factor;
+    if (factor <= 1.0) {  // no force, to the solver's tolerance on the momentum scale m vT / dt
+      EXPECT_NEAR(r.contacts[0].p, 0.0, 1e-8 * scene.discs[0].mass * vT / s.dt);
+    }
+  }
+}
+
+TEST(Friction, VanishingMuReproducesFrictionlessWithoutRotation) {
+  Scene scene = randomPacking(150, 3, 0.5, 1e-10);
+  for (Disc& d : scene.discs) d.angVel = 0.0;
+  StepSettings s;
+  s.dt = 0.05;
+  s.gravity = Vec2(0, -9.81);
+  s.solver.tolerance = 1e-9;
+  StepSettings sf = s;
+  sf.model = ContactModel::Frictionless;
+  ContactDynamics rolling(s), frictionless(sf);
+  const StepResult a = rolling.step(scene);
+  const StepResult b = frictionless.step(scene);
+  ASSERT_TRUE(a.solved());
+  ASSERT_TRUE(b.solved());
+  double dpos = 0.0, spin = 0.0;
+  for (size_t i = 0; i < scene.discs.size(); ++i) {
+    dpos = std::max(dpos, (a.discs[i].pos - b.discs[i].pos).norm());
+    spin = std::max(spin, std::abs(a.discs[i].angVel));
+    EXPECT_EQ(b.discs[i].angVel, 0.0);
+    EXPECT_EQ(b.discs[i].angle, 0.0);
+  }
+  EXPECT_LT(dpos, 1e-6);
+  EXPECT_LT(spin, 1e-6);
+}
+
+}  // namespace
+}  // namespace gcd::test

@@ -1,0 +1,99 @@
+// The potential-contact set holds every pair that brute force finds within the gap criterion.
+#include "TestScenes.hpp"
+
+#include "assembly/StepAssembler.hpp"
+#include "contact/PotentialContacts.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <tuple>
+
+namespace gcd::test {
+namespace {
+
+using Key = std::tuple<int, int, int>;  // (i, j, wall)
+
+std::set<Key> keys(const std::vector<PotentialContact>& cs) {
+  std::set<Key> out;
+  for (const PotentialContact& c : cs) out.emplace(c.i, c.j, c.wall);
+  return out;
+}
+
+void expectSameAsBruteForce(const Scene& scene, const StepSettings& s, TriangulationKind kind) {
+  const ReachInput reach = stepReach(scene, s);
+  std::vector<PotentialContact> found, brute;
+  PotentialContactFinder finder;
+  finder.find(scene, reach, kind, found);
+  findPotentialContactsBruteForce(scene, reach, brute);
+  const std::set<Key> a = keys(found), b = keys(brute);
+  EXPECT_EQ(a.size(), found.size()) << "duplicates";
+  for (const Key& k : b)
+    EXPECT_TRUE(a.count(k)) << "missed pair (" << std::get<0>(k) << ", " << std::get<1>(k) << ", wall "
+                            << std::get<2>(k) << ")";
+  for (const Key& k : a) EXPECT_TRUE(b.count(k)) << "pair outside the criterion";
+  for (size_t c = 0; c < found.size(); ++c) {
+    const PotentialContact& p = found[c];
+    if (p.wall >= 0) continue;
+    const Vec2 d = scene.discs[p.j].pos - scene.discs[p.i].pos;
+    EXPECT_NEAR(p.gap, d.norm() - scene.discs[p.i].radius - scene.discs[p.j].radius, 1e-12);
+    EXPECT_NEAR((p.normal - d.normalized()).norm(), 0.0, 1e-12);
+  }
+}
+
+TEST(PotentialContacts, DensePackingMatchesBruteForce) {
+  for (TriangulationKind kind : {TriangulationKind::Regular, TriangulationKind::Delaunay}) {
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      const Scene scene = randomPacking(600, seed, 2.0);
+      StepSettings s;
+      s.dt = 0.1;
+      s.gravity = Vec2(0, -9.81);
+      expectSameAsBruteForce(scene, s, kind);
+    }
+  }
+}
+
+TEST(PotentialContacts, FastDiluteGasMatchesBruteForce) {
+  // Discs spread over a large box with fast random velocities: large cut-offs reach past neighbours, so
+  // many pairs are not triangulation edges.
+  Scene scene;
+  UniformRandom rnd(11);
+  for (int i = 0; i < 400; ++i) {
+    Disc d = makeDisc(i, Vec2(0, 0), 0.3 + 0.7 * rnd.next());
+    for (int tries = 0; tries < 1000; ++tries) {
+      d.pos = Vec2(60 * rnd.next(), 60 * rnd.next());
+      bool ok = true;
+      for (const Disc& o : scene.discs) ok = ok && (o.pos - d.pos).norm() > o.radius + d.radius;
+      if (ok) break;
+    }
+    d.vel = Vec2(20 * rnd.next() - 10, 20 * rnd.next() - 10);
+    scene.discs.push_back(d);
+  }
+  scene.walls.push_back(makeWall(1000, Vec2(0, 0), Vec2(0, 1)));
+  scene.walls.push_back(makeWall(1001, Vec2(60, 0), Vec2(-1, 0)));
+  scene.walls[1].vel = Vec2(-3.0, 0.0);
+  StepSettings s;
+  s.dt = 0.1;
+  for (TriangulationKind kind : {TriangulationKind::Regular, TriangulationKind::Delaunay}) {
+    expectSameAsBruteForce(scene, s, kind);
+    PotentialContactFinder finder;
+    std::vector<PotentialContact> found;
+    finder.find(scene, stepReach(scene, s), kind, found);
+    EXPECT_GT(finder.nonEdgePairs(), 0) << "the test should exercise pairs beyond triangulation edges";
+  }
+}
+
+TEST(PotentialContacts, TinyAndCollinearScenesUseBruteForce) {
+  Scene scene;
+  for (int i = 0; i < 5; ++i) scene.discs.push_back(makeDisc(i, Vec2(2.0 * i, 0.0), 1.0));
+  StepSettings s;
+  s.dt = 0.1;
+  expectSameAsBruteForce(scene, s, TriangulationKind::Regular);
+  std::vector<PotentialContact> found;
+  PotentialContactFinder finder;
+  finder.find(scene, stepReach(scene, s), TriangulationKind::Regular, found);
+  EXPECT_EQ(found.size(), 4u);  // the four touching neighbours
+}
+
+}  // namespace
+}  // namespace gcd::test
