@@ -14,6 +14,7 @@ endif()
 
 option(GCD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GCD_BUILD_BENCH "Build bench/gcd-bench" ON)
+option(GCD_BUILD_PYTHON "Build the Boost.Python module and the gcd package for YADE" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # CGAL's GMPXX support declares ::gcd(), which clashes with our namespace gcd: use CGAL's own GMP wrappers.
@@ -33,6 +34,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 add_subdirectory(pkg)
+if(GCD_BUILD_PYTHON)
+  add_subdirectory(engines)
+endif()
 
 if(GCD_BUILD_TESTS)
   enable_testing()

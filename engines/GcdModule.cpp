@@ -1,0 +1,41 @@
+// Boost.Python module gcd._gcd: the YADE stepper and a few core utilities for scripts and tests.
+#include "InputError.hpp"
+#include "YadeStepper.hpp"
+#include "util/Packing.hpp"
+
+#include <boost/python.hpp>
+
+namespace bp = boost::python;
+
+namespace {
+
+void translateInputError(const gcd::InputError& e) { PyErr_SetString(PyExc_ValueError, e.what()); }
+
+// Deposited discs for scripts: a list of (x, y, radius), see util/Packing.hpp.
+bp::list deposit(int count, double rMin, double rMax, double width, unsigned long seed) {
+  gcd::DepositionSpec spec;
+  spec.count = count;
+  spec.rMin = rMin;
+  spec.rMax = rMax;
+  spec.width = width;
+  spec.seed = seed;
+  if (!(count >= 0 && rMin > 0 && rMax >= rMin && width > 2 * rMax))
+    throw gcd::InputError("deposit: need count >= 0, 0 < rMin <= rMax and width > 2 rMax");
+  bp::list out;
+  for (const gcd::Disc& d : gcd::depositDiscs(spec)) out.append(bp::make_tuple(d.pos.x(), d.pos.y(), d.radius));
+  return out;
+}
+
+}  // namespace
+
+BOOST_PYTHON_MODULE(_gcd) {
+  bp::register_exception_translator<gcd::InputError>(&translateInputError);
+  bp::class_<gcd::YadeStepper, boost::noncopyable>("YadeStepper", bp::init<bp::dict>())
+      .def("step", &gcd::YadeStepper::step)
+      .def("info", &gcd::YadeStepper::info)
+      .def("contacts", &gcd::YadeStepper::contacts);
+  bp::def("deposit", &deposit, (bp::arg("count"), bp::arg("rMin"), bp::arg("rMax"), bp::arg("width"),
+                                bp::arg("seed") = 1),
+          "Discs deposited one by one under gravity -y in [0, width] above y = 0 (Visscher-Bolsterli): a list of "
+          "(x, y, radius). Deterministic.");
+}

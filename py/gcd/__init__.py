@@ -1,0 +1,17 @@
+"""gcd: implicit granular contact dynamics (Krabbenhoft et al. 2012) for YADE.
+
+    import gcd
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), theta=1.0)]
+    O.dt = 0.01
+    O.run(100, True)
+
+The engine replaces ForceResetter/collider/InteractionLoop/NewtonIntegrator: each step it reads the scene
+(Sphere bodies in the xy plane, Walls, FrictMat friction angles, O.forces), solves one convex program and
+writes pos, ori, vel and angVel back. See README.md.
+"""
+import yade  # noqa: F401  (registers YADE's Vector3/Quaternion converters before _gcd loads)
+
+from ._gcd import deposit
+from .engine import ContactDynamicsEngine, StepError, info, contacts, SETTINGS
+
+__all__ = ["ContactDynamicsEngine", "StepError", "info", "contacts", "deposit", "SETTINGS"]

@@ -1,0 +1,163 @@
+"""The gcd engine for O.engines: a PyRunner whose command carries the engine's settings.
+
+Keeping the settings in the PyRunner's command string (as JSON) is what makes O.save/O.load work: YADE saves
+the command with the scene, and in a fresh process the loaded PyRunner imports gcd and goes on with the same
+settings. Solver workspaces live in this module, keyed by the engine's label, and are dropped whenever
+O.iter does not follow on from the last step (O.loadTmp, O.load, O.reset): no stale state is reused.
+"""
+import json
+
+import yade
+from yade import wrapper
+
+from . import _gcd
+
+#: Engine attributes and their defaults (YADE-style camelCase).
+SETTINGS = {
+    "gravity": (0.0, 0.0, 0.0),    # [m/s^2], in the xy plane
+    "theta": 1.0,                  # theta-method, [0.5, 1]; restitution (1 - theta) / theta
+    "tolerance": 1e-6,             # interior-point KKT tolerance (relative, see README)
+    "acceptableTolerance": 1e-4,   # a stalled solve below this is "almost solved" and accepted
+    "maxIterations": 50,           # interior-point iterations per step
+    "static": False,               # static limit dt -> infinity (eq. 35): O.dt is a pseudo-time increment
+    "rolling": True,               # rotations free (eq. 33); False: rotations locked (section 3.1)
+    "frictionless": False,         # eq. (13): friction angles ignored
+    "reachFactor": 2.0,            # potential contacts: safety factor on the relative free-flight motion
+    "minGap": 0.1,                 # potential contacts: gap always kept, in mean radii
+    "triangulation": "regular",    # 'regular' (weighted, r^2) or 'delaunay'
+    "stepFraction": 0.99,          # fraction to the boundary per interior-point step
+    "centralityCorrectors": 2,     # Gondzio correctors per iteration
+}
+
+_LABEL = "gcdEngine"
+
+
+class StepError(RuntimeError):
+    """A step that did not converge. `info` holds the solver's diagnostics; no body was moved."""
+
+    def __init__(self, message, info):
+        super().__init__(message)
+        self.info = info
+
+
+class _Session:
+    """Solver workspace of one engine label."""
+
+    def __init__(self, key):
+        self.key = key
+        self.stepper = _gcd.YadeStepper(json.loads(key))
+        self.lastIter = None
+
+
+_sessions = {}
+
+
+def _session(label, key, iteration):
+    s = _sessions.get(label)
+    if s is None or s.key != key or (s.lastIter is not None and iteration != s.lastIter + 1):
+        s = _Session(key)
+        _sessions[label] = s
+    return s
+
+
+def _run(label, key):
+    """The PyRunner command: one step of the scene."""
+    O = yade.wrapper.Omega()
+    s = _session(label, key, O.iter)
+    if not s.stepper.step(O):
+        d = s.stepper.info()
+        s.lastIter = None
+        raise StepError(
+            "gcd step at iter %d did not converge: status '%s' after %d iterations, residual %.3g "
+            "(tolerance %g); no body was moved. gcd.info(%r) has the diagnostics."
+            % (O.iter, d["status"], d["iterations"], d["residual"], json.loads(key)["tolerance"], label), d)
+    s.lastIter = O.iter
+
+
+def info(label=_LABEL):
+    """Diagnostics of the last step of the engine `label` (dict; empty before the first step)."""
+    s = _sessions.get(label)
+    return s.stepper.info() if s else {}
+
+
+def contacts(label=_LABEL):
+    """Contacts of the last step of the engine `label`: list of dicts with ids, wall, normal, gap, mu, p, q,
+    closing, slip, state ('open', 'sticking', 'sliding')."""
+    s = _sessions.get(label)
+    return s.stepper.contacts() if s else []
+
+
+def _canonical(name, value):
+    if name == "gravity":
+        value = tuple(float(v) for v in value)
+        if len(value) not in (2, 3):
+            raise ValueError("gravity must have 2 or 3 components, got %r" % (value,))
+        return value + (0.0,) * (3 - len(value))
+    default = SETTINGS[name]
+    if isinstance(default, bool):
+        if not isinstance(value, (bool, int)):
+            raise TypeError("%s must be a bool, got %r" % (name, value))
+        return bool(value)
+    if isinstance(default, int):
+        if int(value) != value:
+            raise TypeError("%s must be an integer, got %r" % (name, value))
+        return int(value)
+    if isinstance(default, float):
+        return float(value)
+    return str(value)
+
+
+class ContactDynamicsEngine(wrapper.PyRunner):
+    """gcd in O.engines. Keywords: the keys of gcd.SETTINGS, and label (default 'gcdEngine').
+
+    After each step: iterations, status, residual, potentialContacts, activeContacts, solveTime, info(),
+    contacts(). A step that does not converge raises StepError (wrapped by YADE in a RuntimeError) and moves
+    no body.
+    """
+
+    def __init__(self, label=_LABEL, **kwargs):
+        unknown = sorted(set(kwargs) - set(SETTINGS))
+        if unknown:
+            raise TypeError("ContactDynamicsEngine: unknown attribute(s) %s; allowed: %s"
+                            % (", ".join(unknown), ", ".join(sorted(SETTINGS))))
+        settings = dict(SETTINGS)
+        for k, v in kwargs.items():
+            settings[k] = _canonical(k, v)
+        wrapper.PyRunner.__init__(self, iterPeriod=1, initRun=True, label=label)
+        self.__dict__["_settings"] = settings
+        self._updateCommand()
+
+    def _updateCommand(self):
+        key = json.dumps(self.__dict__["_settings"], sort_keys=True)
+        _gcd.YadeStepper(json.loads(key))  # validates every setting now, with a clear ValueError
+        self.command = "import gcd.engine as _gcdEngine; _gcdEngine._run(%r, %r)" % (self.label, key)
+
+    def __getattr__(self, name):
+        settings = self.__dict__.get("_settings", {})
+        if name in settings:
+            return settings[name]
+        d = info(self.label)
+        diagnostics = {"iterations": "iterations", "status": "status", "residual": "residual",
+                       "potentialContacts": "potentialContacts", "activeContacts": "activeContacts",
+                       "solveTime": "stepSeconds"}
+        if name in diagnostics:
+            return d.get(diagnostics[name])
+        raise AttributeError(name)
+
+    def __setattr__(self, name, value):
+        if name in SETTINGS:
+            old = self.__dict__["_settings"][name]
+            self.__dict__["_settings"][name] = _canonical(name, value)
+            try:
+                self._updateCommand()
+            except Exception:
+                self.__dict__["_settings"][name] = old
+                raise
+        else:
+            wrapper.PyRunner.__setattr__(self, name, value)
+
+    def info(self):
+        return info(self.label)
+
+    def contacts(self):
+        return contacts(self.label)
