@@ -33,6 +33,10 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 endif()
 
+if(GCD_BUILD_PYTHON)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+endif()
+
 add_subdirectory(pkg)
 if(GCD_BUILD_PYTHON)
   add_subdirectory(engines)

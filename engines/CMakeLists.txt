@@ -1,6 +1,5 @@
 # The YADE-facing engine: Boost.Python module gcd._gcd, and the gcd Python package around it, laid out in
 # ${CMAKE_BINARY_DIR}/py so that PYTHONPATH=build/py makes `import gcd` work.
-find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(Boost REQUIRED COMPONENTS python${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR})
 
 set(GCD_PY_DIR ${CMAKE_BINARY_DIR}/py/gcd)

@@ -62,6 +62,7 @@ YadeStepper::YadeStepper(const bp::dict& d) {
     s.model = get<bool>(d, "rolling", true) ? ContactModel::Rolling : ContactModel::RotationsLocked;
   s.contacts.reachFactor = get<double>(d, "reachFactor", s.contacts.reachFactor);
   s.contacts.minGap = get<double>(d, "minGap", s.contacts.minGap);
+  s.contacts.absoluteReach = get<double>(d, "absoluteReach", s.contacts.absoluteReach);
   const std::string tri = get<std::string>(d, "triangulation", "regular");
   if (tri != "regular" && tri != "delaunay")
     throw InputError("triangulation = '" + tri + "' is outside its allowed values ('regular', 'delaunay')");

@@ -12,3 +12,21 @@ add_executable(gcd_core_tests
 target_include_directories(gcd_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/pkg)
 target_link_libraries(gcd_core_tests PRIVATE gcd_core GTest::gtest_main)
 gtest_discover_tests(gcd_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+
+if(GCD_BUILD_PYTHON)
+  # Integration tests with real YADE (Debian's yade-double Python package) and the gcd package of this build.
+  set(GCD_YADE_PY /usr/lib/x86_64-linux-gnu/yade-double/py CACHE PATH "YADE's Python directory")
+  set(GCD_PY_ENV "PYTHONPATH=${CMAKE_BINARY_DIR}/py:${GCD_YADE_PY};OMP_NUM_THREADS=1")
+  add_test(NAME python_integration
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_integration PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 600)
+  # The column-collapse example end to end on a small column (the full one is the README demo).
+  add_test(NAME example_column_collapse_small
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/column_collapse.py
+                   --out ${CMAKE_BINARY_DIR}/test-output/column --particles 150 --steps 10)
+  set_tests_properties(example_column_collapse_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
+endif()
+if(GCD_BUILD_BENCH)
+  add_test(NAME bench_smoke COMMAND gcd-bench --particles 300)
+  set_tests_properties(bench_smoke PROPERTIES PASS_REGULAR_EXPRESSION "\"status\": \"solved\"")
+endif()

@@ -54,6 +54,7 @@ ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, c
 ReachInput stepReach(const Scene& scene, const StepSettings& s) {
   ReachInput reach;
   reach.reachFactor = s.contacts.reachFactor;
+  reach.absoluteReach = s.contacts.absoluteReach;
   reach.minGap = s.contacts.minGap;
   reach.discReach.resize(scene.discs.size());
   for (size_t i = 0; i < scene.discs.size(); ++i) {

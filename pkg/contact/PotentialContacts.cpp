@@ -61,12 +61,6 @@ void appendWallContacts(const Scene& scene, const ReachInput& reach, double rMea
   }
 }
 
-double maxReach(const ReachInput& reach) {
-  double u = 0.0;
-  for (const Vec2& v : reach.discReach) u = std::max(u, v.norm());
-  return u;
-}
-
 }  // namespace
 
 double meanRadius(const Scene& scene) {
@@ -76,12 +70,21 @@ double meanRadius(const Scene& scene) {
   return sum / static_cast<double>(scene.discs.size());
 }
 
+namespace {
+
+double cutoff(const ReachInput& reach, double rMean, const Vec2& ui, const Vec2& uj) {
+  return reach.reachFactor * (ui - uj).norm() + reach.absoluteReach * (ui.norm() + uj.norm()) +
+         reach.minGap * rMean;
+}
+
+}  // namespace
+
 double discPairCutoff(const ReachInput& reach, double rMean, int i, int j) {
-  return reach.reachFactor * (reach.discReach[i] - reach.discReach[j]).norm() + reach.minGap * rMean;
+  return cutoff(reach, rMean, reach.discReach[i], reach.discReach[j]);
 }
 
 double discWallCutoff(const ReachInput& reach, double rMean, int i, int w) {
-  return reach.reachFactor * (reach.discReach[i] - reach.wallReach[w]).norm() + reach.minGap * rMean;
+  return cutoff(reach, rMean, reach.discReach[i], reach.wallReach[w]);
 }
 
 void findPotentialContactsBruteForce(const Scene& scene, const ReachInput& reach,
@@ -100,8 +103,12 @@ void findPotentialContactsBruteForce(const Scene& scene, const ReachInput& reach
 
 struct PotentialContactFinder::Impl {
   std::vector<int> stamp;     // (discs) last source vertex that reached each disc, + 1
-  std::vector<int> found;     // partners of the current source
   std::vector<char> isEdge;   // (discs) partner reached directly from the source
+  struct Pair {
+    int i, j;
+    char edge;
+  };
+  std::vector<Pair> pairs;    // pairs within the criterion, before sorting and de-duplication
 
   template <class Tri, class MakePoint>
   bool run(const Scene& scene, const ReachInput& reach, MakePoint makePoint, std::vector<PotentialContact>& out,
@@ -128,17 +135,18 @@ struct PotentialContactFinder::Impl {
     const double rMean = meanRadius(scene);
     double rMax = 0.0;
     for (const Disc& d : scene.discs) rMax = std::max(rMax, d.radius);
-    const double uMax = maxReach(reach);
     stamp.assign(n, 0);
     isEdge.assign(n, 0);
+    pairs.clear();
     std::vector<Vertex> stack;
-    PotentialContact c;
+    // A pair is searched from its endpoint with the larger reach: c_ij <= C_i = (reachFactor +
+    // absoluteReach) 2 |u_i| + minGap rMean whenever |u_i| >= |u_j|.
     for (int i = 0; i < n; ++i) {
       const Disc& di = scene.discs[i];
-      const double ci = reach.reachFactor * (reach.discReach[i].norm() + uMax) + reach.minGap * rMean;
+      const double ui = reach.discReach[i].norm();
+      const double ci = (reach.reachFactor + reach.absoluteReach) * 2.0 * ui + reach.minGap * rMean;
       const double ri = 2.0 * (di.radius + rMax + ci) + rMax;
       const double ri2 = ri * ri;
-      found.clear();
       stack.assign(1, handle[i]);
       stamp[i] = i + 1;
       bool source = true;
@@ -153,19 +161,26 @@ struct PotentialContactFinder::Impl {
           stamp[k] = i + 1;
           isEdge[k] = source ? 1 : 0;
           if ((scene.discs[k].pos - di.pos).squaredNorm() > ri2) continue;
-          if (k > i) found.push_back(k);
+          if (reach.discReach[k].norm() <= ui) {
+            const double gap = (scene.discs[k].pos - di.pos).norm() - di.radius - scene.discs[k].radius;
+            if (gap <= discPairCutoff(reach, rMean, i, k)) pairs.push_back({std::min(i, k), std::max(i, k), isEdge[k]});
+          }
           stack.push_back(handle[k]);
         } while (++circ != done);
         source = false;
       }
-      std::sort(found.begin(), found.end());
-      for (int k : found) {
-        makeContact(scene, i, k, c);
-        if (c.gap <= discPairCutoff(reach, rMean, i, k)) {
-          out.push_back(c);
-          if (!isEdge[k]) ++nonEdge;
-        }
-      }
+    }
+    std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+      return a.i != b.i ? a.i < b.i : a.j < b.j;
+    });
+    pairs.erase(std::unique(pairs.begin(), pairs.end(),
+                            [](const Pair& a, const Pair& b) { return a.i == b.i && a.j == b.j; }),
+                pairs.end());
+    PotentialContact c;
+    for (const Pair& pr : pairs) {
+      makeContact(scene, pr.i, pr.j, c);
+      out.push_back(c);
+      if (!pr.edge) ++nonEdge;
     }
     return true;
   }

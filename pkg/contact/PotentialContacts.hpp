@@ -6,16 +6,18 @@
 // in the static limit, where only prescribed motion is known; a blocked DOF moves dt v exactly). A pair is a
 // potential contact when its initial gap is within reach:
 //
-//     g0_ij <= c_ij = reachFactor * |u_i - u_j| + minGap * rMean         (a wall w: u_j = dt v_w)
+//     g0_ij <= c_ij = reachFactor |u_i - u_j| + absoluteReach (|u_i| + |u_j|) + minGap rMean
 //
-// reachFactor > 1 covers momentum passed along by collisions within the step, minGap keeps every touching or
-// nearly touching pair (and is the whole criterion in the static limit). The paper notes that a pair missed
-// this way costs at most a small penetration that the next step corrects.
+// (a wall w: u_j = dt v_w). The relative term covers pairs that close on their own; the absolute one covers
+// momentum passed along by collisions within the step (a disc at rest hit by a neighbour moves like the
+// neighbour, so two discs of similar free flight can still meet); minGap keeps every touching or nearly
+// touching pair and is the whole criterion in a static packing. It is a heuristic: the paper (2.8) notes that
+// a pair missed this way costs a penetration that the next step corrects, and that the time step controls it.
 //
 // Completeness. Every pair satisfying the criterion is found, not only triangulation edges: the segment
 // between the centres of such a pair crosses only power (or Voronoi) cells of discs lying within
-// R_i = 2 (r_i + r_max + C_i) + r_max of centre i, with C_i >= c_ij for all j, so a search over the
-// triangulation from each vertex restricted to that ball reaches every partner. The test compares with
+// R_i = 2 (r_i + r_max + C_i) + r_max of centre i, with C_i >= c_ij, so a search over the triangulation from
+// the endpoint of larger reach, restricted to that ball, reaches every partner. The test compares with
 // brute force.
 #pragma once
 
@@ -34,6 +36,8 @@ enum class TriangulationKind {
 struct ContactSettings {
   /// Safety factor on the relative free-flight displacement. Range >= 0.
   double reachFactor = 2.0;
+  /// Factor on the sum of the two free-flight displacements. Range >= 0.
+  double absoluteReach = 0.5;
   /// Gap always kept, in mean radii. Range >= 0.
   double minGap = 0.1;
   TriangulationKind triangulation = TriangulationKind::Regular;
@@ -54,6 +58,7 @@ struct ReachInput {
   std::vector<Vec2> discReach;  ///< (discs)
   std::vector<Vec2> wallReach;  ///< (walls)
   double reachFactor = 2.0;
+  double absoluteReach = 0.5;
   double minGap = 0.1;          ///< in mean radii
 };
 

@@ -55,6 +55,8 @@ void validateSettings(const StepSettings& s) {
   requireFinite(who, "gravity", s.gravity);
   if (!(s.contacts.reachFactor >= 0 && std::isfinite(s.contacts.reachFactor)))
     fail(who, "contacts.reachFactor", s.contacts.reachFactor, "[0, inf)");
+  if (!(s.contacts.absoluteReach >= 0 && std::isfinite(s.contacts.absoluteReach)))
+    fail(who, "contacts.absoluteReach", s.contacts.absoluteReach, "[0, inf)");
   if (!(s.contacts.minGap >= 0 && std::isfinite(s.contacts.minGap)))
     fail(who, "contacts.minGap", s.contacts.minGap, "[0, inf)");
   validate(s.solver);

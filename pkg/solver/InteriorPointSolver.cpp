@@ -257,6 +257,12 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   pb.multiplyTransposeAdd(pb.g, rhs_);
   linear_->solve(rhs_.data(), y.data());
   if (m == 0) {
+    // No constraint: y = H^{-1} f, refined against the unregularised H.
+    for (int k = 0; k < kRefinementSteps; ++k) {
+      rhs_ = pb.f - pb.H.cwiseProduct(y);
+      linear_->solve(rhs_.data(), dy_.data());
+      y += dy_;
+    }
     rd_ = pb.H.cwiseProduct(y) - pb.f;
     info.dualResidual = info.residual = infNorm(rd_) / std::max(infNorm(pb.f), kLoadFloor);
     info.residualHistory.push_back(info.residual);

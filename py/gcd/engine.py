@@ -23,6 +23,7 @@ SETTINGS = {
     "rolling": True,               # rotations free (eq. 33); False: rotations locked (section 3.1)
     "frictionless": False,         # eq. (13): friction angles ignored
     "reachFactor": 2.0,            # potential contacts: safety factor on the relative free-flight motion
+    "absoluteReach": 0.5,          # potential contacts: factor on the summed free-flight motion
     "minGap": 0.1,                 # potential contacts: gap always kept, in mean radii
     "triangulation": "regular",    # 'regular' (weighted, r^2) or 'delaunay'
     "stepFraction": 0.99,          # fraction to the boundary per interior-point step
@@ -60,13 +61,27 @@ def _session(label, key, iteration):
     return s
 
 
+def _rearm(O, label):
+    """After a failed step YADE does not count the iteration, but the PyRunner has marked it as run and
+    would skip the retry: make it run again at the same O.iter."""
+    for e in O.engines:
+        if isinstance(e, wrapper.PyRunner) and e.label == label:
+            e.iterLast = O.iter - 1
+
+
 def _run(label, key):
     """The PyRunner command: one step of the scene."""
     O = yade.wrapper.Omega()
     s = _session(label, key, O.iter)
-    if not s.stepper.step(O):
+    try:
+        solved = s.stepper.step(O)
+    except Exception:
+        _rearm(O, label)
+        raise
+    if not solved:
         d = s.stepper.info()
         s.lastIter = None
+        _rearm(O, label)
         raise StepError(
             "gcd step at iter %d did not converge: status '%s' after %d iterations, residual %.3g "
             "(tolerance %g); no body was moved. gcd.info(%r) has the diagnostics."

@@ -1,0 +1,216 @@
+"""gcd.ContactDynamicsEngine driving real YADE scenes."""
+import json
+import math
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+import yade
+from yade import utils
+
+import gcd
+from gcd import collapse
+
+from scenes import disc, material, snapshot
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+@pytest.mark.parametrize("theta", [0.5, 2.0 / 3.0, 1.0])
+def test_head_on_collision_restitution_and_momentum(O, theta):
+    m = material(O)
+    a = disc(O, (-1.0, 0.0), 1.0, m, vel=(5.0, 0, 0))
+    b = disc(O, (1.0, 0.0), 1.0, m, vel=(-5.0, 0, 0))
+    O.engines = [gcd.ContactDynamicsEngine(theta=theta, tolerance=1e-10)]
+    O.dt = 0.1
+    O.step()
+    va, vb = O.bodies[a].state.vel, O.bodies[b].state.vel
+    mass = O.bodies[a].state.mass
+    assert abs(mass * (va[0] + vb[0])) < 1e-9 * mass
+    e = (1.0 - theta) / theta
+    assert (va[0] - vb[0]) == pytest.approx(-e * 10.0, abs=1e-5)
+    assert O.engines[0].status == "solved"
+    assert O.iter == 1 and O.time == pytest.approx(0.1)
+
+
+def test_disc_at_rest_on_floor_carries_its_weight(O):
+    m = material(O, friction=0.4)
+    a = disc(O, (0.2, 0.5), 0.5, m)
+    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=m))
+    engine = gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0))
+    O.engines = [engine]
+    O.dt = 0.02
+    O.run(10, True)
+    weight = O.bodies[a].state.mass * 9.81
+    cs = engine.contacts()
+    assert len(cs) == 1 and cs[0]["wall"]
+    assert cs[0]["p"] == pytest.approx(weight, rel=1e-6)
+    assert abs(cs[0]["q"]) < 1e-6 * weight
+    assert O.bodies[a].state.pos[1] == pytest.approx(0.5, abs=1e-7)
+    assert O.bodies[a].state.pos[0] == pytest.approx(0.2, abs=1e-9)
+    assert engine.info()["maxOverlap"] < 1e-6
+
+
+def test_kinematic_bodies_push_discs(O):
+    m = material(O, friction=0.0)
+    target = disc(O, (0.0, 0.0), 0.5, m)
+    pusher = O.bodies.append(utils.sphere((-1.2, 0.0, 0.0), 0.5, material=m, fixed=True))
+    O.bodies[pusher].state.vel = (1.0, 0.0, 0.0)
+    wall = O.bodies.append(utils.wall(-3.0, axis=0, sense=1, material=m))
+    O.bodies[wall].state.vel = (0.5, 0.0, 0.0)
+    O.engines = [gcd.ContactDynamicsEngine(frictionless=True)]
+    O.dt = 0.05
+    for k in range(1, 21):
+        O.step()
+        t = k * O.dt
+        assert O.bodies[pusher].state.pos[0] == pytest.approx(-1.2 + 1.0 * t, abs=1e-12)
+        assert O.bodies[wall].state.pos[0] == pytest.approx(-3.0 + 0.5 * t, abs=1e-12)
+        gap = O.bodies[target].state.pos[0] - O.bodies[pusher].state.pos[0] - 1.0
+        assert gap > -1e-6
+    # After contact (t = 0.2) the target is pushed at the pusher's speed (theta = 1: perfectly inelastic).
+    assert O.bodies[target].state.vel[0] == pytest.approx(1.0, rel=1e-5)
+    assert O.bodies[target].state.pos[0] == pytest.approx(-1.2 + 1.0 + 1.0, abs=1e-5)
+
+
+def test_force_from_O_forces_accelerates_a_disc(O):
+    m = material(O)
+    a = disc(O, (0.0, 0.0), 0.5, m)
+    F = (3.0, -2.0, 0.0)
+    O.forces.setPermF(a, F)
+    O.forces.setPermT(a, (0, 0, 0.7))
+    O.engines = [gcd.ContactDynamicsEngine()]
+    O.dt = 0.01
+    O.run(25, True)
+    s = O.bodies[a].state
+    t = 25 * O.dt
+    assert s.vel[0] == pytest.approx(F[0] / s.mass * t, rel=1e-9)
+    assert s.vel[1] == pytest.approx(F[1] / s.mass * t, rel=1e-9)
+    assert s.angVel[2] == pytest.approx(0.7 / s.inertia[2] * t, rel=1e-9)
+
+
+def test_bad_scene_fails_with_a_clear_message_and_moves_nothing(O):
+    m = material(O)
+    disc(O, (0.0, 0.5), 0.5, m, vel=(1.0, 0, 0))
+    box = O.bodies.append(utils.box((3, 3, 0), (0.5, 0.5, 0.5), material=m))
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0))]
+    O.dt = 0.01
+    before = snapshot(O)
+    with pytest.raises(RuntimeError, match="body %d: shape Box is not supported" % box):
+        O.step()
+    assert snapshot(O) == before
+    assert O.iter == 0
+    O.bodies.erase(box)
+    free = O.bodies.append(utils.sphere((5, 5, 0), 0.5, material=m))  # a 3D sphere
+    before = snapshot(O)
+    with pytest.raises(RuntimeError, match="body %d: a Sphere free to move out of the xy plane" % free):
+        O.step()
+    assert snapshot(O) == before
+    assert O.iter == 0
+
+
+def test_bad_settings_are_rejected_when_set():
+    with pytest.raises(ValueError, match="theta = 1.5"):
+        gcd.ContactDynamicsEngine(theta=1.5)
+    with pytest.raises(TypeError, match="unknown attribute"):
+        gcd.ContactDynamicsEngine(thetta=1.0)
+    e = gcd.ContactDynamicsEngine()
+    with pytest.raises(ValueError, match="tolerance"):
+        e.tolerance = -1.0
+    assert e.tolerance == 1e-6
+
+
+def test_unconverged_step_raises_and_moves_nothing(O):
+    col = collapse.buildColumn(O, particles=150, settleSteps=0, verbose=False)
+    O.bodies.erase(col.gate)
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), maxIterations=1, acceptableTolerance=1e-6)]
+    O.dt = 0.01
+    before = snapshot(O)
+    with pytest.raises(RuntimeError, match="did not converge"):
+        O.step()
+    assert snapshot(O) == before
+    assert gcd.info()["status"] == "max iterations"
+    assert O.iter == 0
+    # The retry runs the engine again (YADE would otherwise skip the PyRunner at the same iteration).
+    O.engines[0].maxIterations = 50
+    O.step()
+    assert O.iter == 1 and gcd.info()["status"] == "solved"
+    assert snapshot(O) != before
+
+
+def test_column_of_200_discs_runs_without_penetration(O):
+    col = collapse.buildColumn(O, particles=200, verbose=False)
+    h0 = col.height(O)
+    O.bodies.erase(col.gate)
+    engine = gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0))
+    O.engines = [engine]
+    O.dt = 0.04 * math.sqrt(h0 / 9.81)
+    mass = sum(O.bodies[i].state.mass for i in col.discs)
+    for k in range(20):
+        O.step()
+        d = engine.info()
+        assert d["status"] == "solved"
+        assert d["maxOverlap"] < 1e-5, "step %d" % k
+        assert d["iterations"] <= 30
+    runout, height, keep = collapse.runoutAndHeight(O, col)
+    assert 0.1 < runout < 5.0
+    assert height < h0 / col.width  # it collapsed
+    assert sum(O.bodies[i].state.mass for i in col.discs) == mass
+
+
+SAVE_SCRIPT = textwrap.dedent("""
+    import json, sys
+    sys.path.insert(0, %(here)r)
+    import yade
+    O = yade.wrapper.Omega()
+    import gcd
+    from gcd import collapse
+    from scenes import snapshot
+    mode, path = sys.argv[1], sys.argv[2]
+    if mode == "save":
+        col = collapse.buildColumn(O, particles=120, verbose=False)
+        O.bodies.erase(col.gate)
+        O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), theta=0.8, label="gcdSaved")]
+        O.dt = 0.01
+        O.run(5, True)
+        O.save(path)
+        O.run(5, True)
+    else:
+        O.load(path)
+        O.run(5, True)
+    print("RESULT " + json.dumps([O.iter, snapshot(O)]))
+""")
+
+
+def _run(mode, path):
+    env = dict(os.environ)
+    out = subprocess.run([sys.executable, "-c", SAVE_SCRIPT % {"here": HERE}, mode, path], env=env,
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    line = [l for l in out.stdout.splitlines() if l.startswith("RESULT ")][-1]
+    return json.loads(line[len("RESULT "):])
+
+
+def test_saved_scene_continues_identically_in_a_fresh_process(tmp_path):
+    path = str(tmp_path / "column.yade.gz")
+    uninterrupted = _run("save", path)
+    continued = _run("load", path)
+    assert continued[0] == uninterrupted[0] == 10
+    assert continued[1] == uninterrupted[1]
+
+
+def test_loadTmp_does_not_reuse_stale_state(O):
+    col = collapse.buildColumn(O, particles=120, verbose=False)
+    O.bodies.erase(col.gate)
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), theta=0.8)]
+    O.dt = 0.01
+    O.run(3, True)
+    O.saveTmp("gcd")
+    O.run(4, True)
+    first = snapshot(O)
+    O.loadTmp("gcd")
+    assert O.iter == 3
+    O.run(4, True)
+    assert snapshot(O) == first
