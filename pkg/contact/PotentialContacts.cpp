@@ -41,6 +41,9 @@ bool makeContact(const Scene& scene, int i, int j, PotentialContact& c) {
   return true;
 }
 
+double regularSearchRadius(double ri, double rMax, double c) { return ri + 2.0 * rMax + 2.0 * c; }
+double delaunaySearchRadius(double ri, double rMax, double c) { return 1.5 * (ri + rMax + c); }
+
 void appendWallContacts(const Scene& scene, const ReachInput& reach, double rMean,
                         std::vector<PotentialContact>& out) {
   for (int w = 0; w < static_cast<int>(scene.walls.size()); ++w) {
@@ -110,9 +113,12 @@ struct PotentialContactFinder::Impl {
   };
   std::vector<Pair> pairs;    // pairs within the criterion, before sorting and de-duplication
 
-  template <class Tri, class MakePoint>
-  bool run(const Scene& scene, const ReachInput& reach, MakePoint makePoint, std::vector<PotentialContact>& out,
-           long& nonEdge, long& edges) {
+  // Search ball of the completeness argument (PotentialContacts.hpp), per triangulation: power cells
+  // crossed by the segment of a pair (i, j) with gap g <= C belong to discs within r_i + 2 r_max + 2 C of
+  // centre i; Voronoi cells to centres within 1.5 (r_i + r_max + C).
+  template <class SearchRadius, class Tri, class MakePoint>
+  bool run(const Scene& scene, const ReachInput& reach, MakePoint makePoint, SearchRadius searchRadius,
+           std::vector<PotentialContact>& out, long& nonEdge, long& edges) {
     const int n = static_cast<int>(scene.discs.size());
     using Vertex = typename Tri::Vertex_handle;
     std::vector<std::pair<typename Tri::Point, int>> points;
@@ -145,7 +151,7 @@ struct PotentialContactFinder::Impl {
       const Disc& di = scene.discs[i];
       const double ui = reach.discReach[i].norm();
       const double ci = (reach.reachFactor + reach.absoluteReach) * 2.0 * ui + reach.minGap * rMean;
-      const double ri = 2.0 * (di.radius + rMax + ci) + rMax;
+      const double ri = searchRadius(di.radius, rMax, ci);
       const double ri2 = ri * ri;
       stack.assign(1, handle[i]);
       stamp[i] = i + 1;
@@ -197,14 +203,14 @@ void PotentialContactFinder::find(const Scene& scene, const ReachInput& reach, T
   bool ok = false;
   if (scene.discs.size() >= 3) {
     if (kind == TriangulationKind::Regular) {
-      ok = impl_->run<RegularTri>(
+      ok = impl_->run<decltype(&regularSearchRadius), RegularTri>(
           scene, reach,
-          [](const Disc& d) { return WeightedPoint(Point(d.pos.x(), d.pos.y()), d.radius * d.radius); }, out,
-          nonEdgePairs_, triangulationEdges_);
+          [](const Disc& d) { return WeightedPoint(Point(d.pos.x(), d.pos.y()), d.radius * d.radius); },
+          &regularSearchRadius, out, nonEdgePairs_, triangulationEdges_);
     } else {
-      ok = impl_->run<DelaunayTri>(
-          scene, reach, [](const Disc& d) { return Point(d.pos.x(), d.pos.y()); }, out, nonEdgePairs_,
-          triangulationEdges_);
+      ok = impl_->run<decltype(&delaunaySearchRadius), DelaunayTri>(
+          scene, reach, [](const Disc& d) { return Point(d.pos.x(), d.pos.y()); }, &delaunaySearchRadius, out,
+          nonEdgePairs_, triangulationEdges_);
     }
   }
   if (!ok) {

@@ -15,10 +15,10 @@
 // a pair missed this way costs a penetration that the next step corrects, and that the time step controls it.
 //
 // Completeness. Every pair satisfying the criterion is found, not only triangulation edges: the segment
-// between the centres of such a pair crosses only power (or Voronoi) cells of discs lying within
-// R_i = 2 (r_i + r_max + C_i) + r_max of centre i, with C_i >= c_ij, so a search over the triangulation from
-// the endpoint of larger reach, restricted to that ball, reaches every partner. The test compares with
-// brute force.
+// between the centres of such a pair crosses only cells of discs near the segment: power cells of discs
+// within R_i = r_i + 2 r_max + 2 C_i of centre i, Voronoi cells of centres within 1.5 (r_i + r_max + C_i),
+// with C_i >= c_ij. A search over the triangulation from the endpoint of larger reach, restricted to that
+// ball, reaches every partner. The test compares with brute force.
 #pragma once
 
 #include "scene/Scene.hpp"
