@@ -62,6 +62,11 @@ StepResult ContactDynamics::step(const Scene& scene) {
   result.forceScale = as.forceScale;
 
   result.solve = solver_->solve(problem_, solution_);
+  // The static limit is regularised (StepSettings::staticRegularization), so a load the assembly cannot
+  // carry shows as an enormous displacement instead of an unbounded program.
+  if (s.mode == StepMode::Static && result.solved() && solution_.y.size() > 0 &&
+      solution_.y.lpNorm<Eigen::Infinity>() > s.mechanismBound)
+    result.solve.status = SolverStatus::InfeasibleOrUnbounded;
   const bool solved = result.solved();
   const Eigen::VectorXd& y = solution_.y;
   const Eigen::VectorXd& lambda = solution_.lambda;
@@ -77,6 +82,7 @@ StepResult ContactDynamics::step(const Scene& scene) {
   }
   const double activeBelow = 100.0 * s.solver.tolerance * std::max(1.0, pMax);  // scaled
   result.contacts.resize(contacts_.size());
+  result.wallForces.assign(scene.walls.size(), Vec2::Zero());
   result.potentialContacts = static_cast<int>(contacts_.size());
   for (size_t c = 0; c < contacts_.size(); ++c) {
     const PotentialContact& pc = contacts_[c];
@@ -98,15 +104,16 @@ StepResult ContactDynamics::step(const Scene& scene) {
     out.p = as.forceScale * pScaled;
     out.q = nrows == 2 ? as.forceScale * out.mu * (lp - lm) : 0.0;
     const ContactJacobian J = contactJacobian(scene, pc, as);
-    const std::array<double, 3> di = discDisplacement(as, pc.i, y);
-    std::array<double, 3> dj{0.0, 0.0, 0.0};
-    if (!out.wall) dj = discDisplacement(as, pc.j, y);
+    const std::array<double, 6> d = contactDisplacements(pc, as, y);
     out.closing = J.cN;
     out.slip = J.cT;
     for (int k = 0; k < J.ndofs; ++k) {
-      const double d = k < 3 ? di[k] : dj[k - 3];
-      out.closing += J.BN[k] * d;
-      out.slip += J.BT[k] * d;
+      out.closing += J.BN[k] * d[k];
+      out.slip += J.BT[k] * d[k];
+    }
+    if (out.wall) {  // force on the wall: minus the force on the disc, p n - q t
+      const Vec2 t(-pc.normal.y(), pc.normal.x());
+      result.wallForces[pc.wall] -= out.p * pc.normal - out.q * t;
     }
     if (pScaled <= activeBelow) {
       out.state = ContactState::Open;
@@ -145,15 +152,29 @@ StepResult ContactDynamics::step(const Scene& scene) {
     }
   }
   result.wallPoints.resize(scene.walls.size());
-  for (size_t w = 0; w < scene.walls.size(); ++w)
-    result.wallPoints[w] = scene.walls[w].point + (solved ? as.wallDisplacement[w] : Vec2::Zero().eval());
+  result.wallVelocities.resize(scene.walls.size());
+  for (int w = 0; w < static_cast<int>(scene.walls.size()); ++w) {
+    const Wall& wall = scene.walls[w];
+    result.wallPoints[w] = wall.point;
+    result.wallVelocities[w] = wall.vel;
+    if (!solved) continue;
+    const Vec2 dc = wallDisplacement(scene, as, w, solution_.y);
+    result.wallPoints[w] += dc;
+    if (as.wallUnknown[w] >= 0) {  // normal velocity as for an unknown DOF, eq. (4)
+      const Vec2 n = wall.normal.normalized();
+      const double v0 = n.dot(wall.vel), dn = n.dot(dc);
+      const double v = s.mode == StepMode::Dynamic ? (dn / s.dt - (1.0 - s.theta) * v0) / s.theta : dn / s.dt;
+      result.wallVelocities[w] = wall.vel + n * (v - v0);
+    }
+  }
   result.stepSeconds = secondsSince(t0);
   return result;
 }
 
 void ContactDynamics::apply(const StepResult& result, Scene& scene) {
   if (!result.solved()) throw std::logic_error("ContactDynamics::apply: the step is not solved");
-  if (result.discs.size() != scene.discs.size() || result.wallPoints.size() != scene.walls.size())
+  if (result.discs.size() != scene.discs.size() || result.wallPoints.size() != scene.walls.size() ||
+      result.wallVelocities.size() != scene.walls.size())
     throw std::logic_error("ContactDynamics::apply: result does not match the scene");
   for (size_t i = 0; i < scene.discs.size(); ++i) {
     Disc& d = scene.discs[i];
@@ -163,7 +184,10 @@ void ContactDynamics::apply(const StepResult& result, Scene& scene) {
     d.vel = o.vel;
     d.angVel = o.angVel;
   }
-  for (size_t w = 0; w < scene.walls.size(); ++w) scene.walls[w].point = result.wallPoints[w];
+  for (size_t w = 0; w < scene.walls.size(); ++w) {
+    scene.walls[w].point = result.wallPoints[w];
+    scene.walls[w].vel = result.wallVelocities[w];
+  }
 }
 
 }  // namespace gcd

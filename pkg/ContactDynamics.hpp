@@ -27,7 +27,7 @@ class ContactDynamics {
   /// empty and nothing should be applied.
   StepResult step(const Scene& scene);
 
-  /// Writes a solved result's new state into `scene` (positions, angles, velocities, wall points).
+  /// Writes a solved result's new state into `scene` (positions, angles, velocities, wall points and velocities).
   /// @throws std::logic_error if the result is not solved or does not match the scene.
   static void apply(const StepResult& result, Scene& scene);
 

@@ -45,6 +45,8 @@ struct StepResult {
   SolveInfo solve;                      ///< status, iterations, residuals, factorisations, timings
   std::vector<DiscState> discs;         ///< (discs) new state; filled only when solved()
   std::vector<Vec2> wallPoints;         ///< (walls) new wall points
+  std::vector<Vec2> wallVelocities;     ///< (walls) new velocities (changed only for force-controlled walls)
+  std::vector<Vec2> wallForces;         ///< (walls) total contact force on each wall
   std::vector<ContactResult> contacts;  ///< all potential contacts (forces zero unless solved)
   int potentialContacts = 0;
   int activeContacts = 0;               ///< contacts carrying a force

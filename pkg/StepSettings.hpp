@@ -30,6 +30,18 @@ struct StepSettings {
   Vec2 gravity{0.0, 0.0};
   ContactSettings contacts;
   SolverSettings solver;
+  /// Static limit only: a small inertia epsilon on every disc unknown (scaled units: the force scale per
+  /// mean radius), i.e. the static limit approached by a very long step; force-controlled platens keep
+  /// their exact force balance. Rattlers, unloaded rotations and
+  /// discs free to roll away then stay put instead of making the program singular or unbounded; the
+  /// force it adds is epsilon times the displacement in mean radii (1e-3 x 0.03 for a typical biaxial
+  /// increment: 3e-5 of the force scale). Smaller values make the Newton systems ill-conditioned
+  /// (measured: stalls below 1e-4). Range [0, 1e-2].
+  double staticRegularization = 1e-3;
+  /// Static limit only: a solved step in which some unknown moves more than this many mean radii is a
+  /// mechanism (a load the assembly cannot carry, held only by the regularisation), reported as
+  /// InfeasibleOrUnbounded. Range (0, inf).
+  double mechanismBound = 10.0;
 };
 
 }  // namespace gcd

@@ -36,8 +36,10 @@ ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, c
   if (c.wall >= 0) {
     // Closing -n.(dx_i - dc), slip t.(dx_i - dc) - r_i dphi_i (FORMULATION.md).
     const Vec2& dc = assembly.wallDisplacement[c.wall];
-    J.ndofs = 3;
-    J.BN = {-n.x(), -n.y(), 0.0, 0, 0, 0};
+    // A force-controlled wall moves by delta along n on top of dc: closing gains + delta, slip nothing.
+    const bool controlled = assembly.wallUnknown[c.wall] >= 0;
+    J.ndofs = controlled ? 4 : 3;
+    J.BN = {-n.x(), -n.y(), 0.0, controlled ? 1.0 : 0.0, 0, 0};
     J.BT = {t.x(), t.y(), -a.radius, 0, 0, 0};
     J.cN = n.dot(dc);
     J.cT = -t.dot(dc);
@@ -89,6 +91,11 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
     meanMbarL /= nd;
     meanForce /= nd;
   }
+  // A platen's force spreads over about sqrt(n) contacts.
+  double platenForce = 0.0;
+  for (const Wall& w : scene.walls)
+    if (w.forceControlled) platenForce = std::max(platenForce, std::abs(w.force) / std::sqrt(std::max(nd, 1)));
+  meanForce = std::max(meanForce, platenForce);
   double F = dynamic ? std::max(meanMbarL, meanForce) : meanForce;
   if (!(F > 0) || !std::isfinite(F)) F = 1.0;
   as.lengthScale = L;
@@ -116,9 +123,21 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
     }
   }
   as.wallDisplacement.resize(scene.walls.size());
-  for (size_t w = 0; w < scene.walls.size(); ++w) as.wallDisplacement[w] = s.dt * scene.walls[w].vel;
+  as.wallUnknown.assign(scene.walls.size(), -1);
+  for (size_t w = 0; w < scene.walls.size(); ++w) {
+    const Wall& wall = scene.walls[w];
+    Vec2 dc = s.dt * wall.vel;
+    if (wall.forceControlled) {
+      const Vec2 n = wall.normal.normalized();
+      dc -= n * n.dot(dc);
+      as.wallUnknown[w] = static_cast<int>(as.dofScale.size());
+      as.dofScale.push_back(L);
+    }
+    as.wallDisplacement[w] = dc;
+  }
 
-  // Objective: eqs. (5, 27) with J-bar omega0 dt (FORMULATION.md); static limit: H = 0, f = f_ext (eq. 35).
+  // Objective: eqs. (5, 27) with J-bar omega0 dt (FORMULATION.md); static limit: H = 0, f = f_ext (eq. 35),
+  // plus the static regularisation epsilon (StepSettings::staticRegularization).
   const int n = static_cast<int>(as.dofScale.size());
   pb.reset(n);
   const double FL = F * L;
@@ -136,6 +155,21 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
       pb.f[u] = f * sc / FL;
     }
   }
+  for (size_t w = 0; w < scene.walls.size(); ++w) {
+    const int u = as.wallUnknown[w];
+    if (u < 0) continue;
+    const Wall& wall = scene.walls[w];
+    const double h = wall.mass * hFactor;
+    const double v0 = wall.normal.normalized().dot(wall.vel);
+    pb.H[u] = h * L * L / FL;
+    pb.f[u] = (wall.force + (dynamic ? h * v0 * s.dt : 0.0)) * L / FL;
+  }
+  // Static regularisation on the discs only: a force-controlled platen keeps its exact force balance (and
+  // a platen that touches nothing is a mechanism, as it should be).
+  if (!dynamic)
+    for (int u = 0; u < n; ++u)
+      if (std::find(as.wallUnknown.begin(), as.wallUnknown.end(), u) == as.wallUnknown.end())
+        pb.H[u] += s.staticRegularization;
 
   // Constraints: eq. (33) as the two rows BN +- mu BT (one row, eq. 13, when mu = 0).
   as.mu.resize(contacts.size());
@@ -152,13 +186,13 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
     double g[2] = {pc.gap - J.cN - mu * J.cT, pc.gap - J.cN + mu * J.cT};
     int nfree = 0;
     for (int k = 0; k < J.ndofs; ++k) {
-      const int disc = k < 3 ? pc.i : pc.j;
-      const int dof = k % 3;
       const double aPlus = J.BN[k] + mu * J.BT[k];
       const double aMinus = J.BN[k] - mu * J.BT[k];
-      const int u = as.unknown[disc][dof];
+      const bool wallDof = pc.wall >= 0 && k == 3;
+      const int disc = k < 3 ? pc.i : pc.j;
+      const int u = wallDof ? as.wallUnknown[pc.wall] : as.unknown[disc][k % 3];
       if (u < 0) {
-        const double presc = as.prescribed[disc][dof];
+        const double presc = as.prescribed[disc][k % 3];
         g[0] -= aPlus * presc;
         g[1] -= aMinus * presc;
         continue;
@@ -181,6 +215,28 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
     rhs[1] = g[1] / L;
     as.block[c] = pb.addBlock(ConeKind::Orthant, dofs, nfree, local, rhs, nrows);
   }
+}
+
+Vec2 wallDisplacement(const Scene& scene, const StepAssembly& as, int w, const Eigen::VectorXd& y) {
+  Vec2 d = as.wallDisplacement[w];
+  const int u = as.wallUnknown[w];
+  if (u >= 0) d += scene.walls[w].normal.normalized() * (y[u] * as.dofScale[u]);
+  return d;
+}
+
+std::array<double, 6> contactDisplacements(const PotentialContact& c, const StepAssembly& as,
+                                           const Eigen::VectorXd& y) {
+  std::array<double, 6> d{};
+  const std::array<double, 3> di = discDisplacement(as, c.i, y);
+  for (int k = 0; k < 3; ++k) d[k] = di[k];
+  if (c.wall >= 0) {
+    const int u = as.wallUnknown[c.wall];
+    if (u >= 0) d[3] = y[u] * as.dofScale[u];
+  } else {
+    const std::array<double, 3> dj = discDisplacement(as, c.j, y);
+    for (int k = 0; k < 3; ++k) d[3 + k] = dj[k];
+  }
+  return d;
 }
 
 std::array<double, 3> discDisplacement(const StepAssembly& as, int i, const Eigen::VectorXd& y) {

@@ -29,7 +29,9 @@ struct StepAssembly {
   std::vector<std::array<int, 3>> unknown;        ///< (discs) unknown of (x, y, phi), or -1 if prescribed
   std::vector<std::array<double, 3>> prescribed;  ///< (discs) displacement of prescribed DOFs
   std::vector<double> dofScale;                   ///< (unknowns) physical size of one scaled unit
-  std::vector<Vec2> wallDisplacement;             ///< (walls) dt * vel
+  std::vector<Vec2> wallDisplacement;             ///< (walls) prescribed part: dt * vel (force-controlled:
+                                                  ///< its tangential part only)
+  std::vector<int> wallUnknown;                   ///< (walls) unknown of the normal displacement, or -1
   std::vector<double> mu;                         ///< (contacts) friction coefficient used
   std::vector<int> block;                         ///< (contacts) block of the QP, -1 if the contact has no
                                                   ///< free DOF (between prescribed bodies: not enforced)
@@ -38,7 +40,7 @@ struct StepAssembly {
 /// Contact kinematics of eq. (33): closing du_N = BN . d + cN and slip du_T = BT . d + cT over the local
 /// displacements d = (dx_i, dy_i, dphi_i[, dx_j, dy_j, dphi_j]); cN, cT carry a wall's own motion.
 struct ContactJacobian {
-  int ndofs = 0;  ///< 6 disc-disc, 3 disc-wall
+  int ndofs = 0;  ///< 6 disc-disc; disc-wall 3, or 4 with the normal displacement of a force-controlled wall
   std::array<double, 6> BN{};
   std::array<double, 6> BT{};
   double cN = 0.0;
@@ -56,6 +58,11 @@ void assembleStep(const Scene& scene, const StepSettings& settings, const std::v
 
 /// Physical displacement (dx, dy, dphi) of disc i for the scaled solution y.
 std::array<double, 3> discDisplacement(const StepAssembly& assembly, int i, const Eigen::VectorXd& y);
+/// Physical displacement of wall w for the scaled solution y.
+Vec2 wallDisplacement(const Scene& scene, const StepAssembly& assembly, int w, const Eigen::VectorXd& y);
+/// Local displacements (as ContactJacobian orders them) of a contact for the scaled solution y.
+std::array<double, 6> contactDisplacements(const PotentialContact& c, const StepAssembly& assembly,
+                                           const Eigen::VectorXd& y);
 
 /// Free-flight displacement of every disc and wall over the step (the reach of PotentialContacts.hpp).
 ReachInput stepReach(const Scene& scene, const StepSettings& settings);

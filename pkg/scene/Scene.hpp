@@ -40,13 +40,18 @@ struct Disc {
 };
 
 /// A rigid half-plane: the admissible side is {x : normal . (x - point) >= 0}. A wall moves with its
-/// prescribed velocity (zero: fixed).
+/// prescribed velocity (zero: fixed), or, force-controlled, along its normal as an unknown of the step
+/// loaded by `force` (a platen: its displacement is the Lagrange multiplier of the force balance, paper 5.2),
+/// keeping the tangential part of its prescribed velocity.
 struct Wall {
   int id = -1;              ///< caller's id (YADE body id)
   Vec2 point{0.0, 0.0};     ///< a point on the wall, at the start of the step
   Vec2 normal{0.0, 1.0};    ///< inward normal (normalised by the step; must be non-zero)
-  Vec2 vel{0.0, 0.0};       ///< prescribed velocity
+  Vec2 vel{0.0, 0.0};       ///< prescribed velocity (force-controlled: only its tangential part is used)
   double frictionAngle = 0.0;  ///< [rad], in [0, pi/2)
+  bool forceControlled = false;  ///< normal displacement is an unknown, driven by `force`
+  double force = 0.0;       ///< force-controlled: force along the normal, > 0 pushing into the domain
+  double mass = 0.0;        ///< force-controlled, dynamic mode: mass of the platen (0: massless), >= 0
 };
 
 struct Scene {

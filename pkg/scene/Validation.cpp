@@ -59,6 +59,9 @@ void validateSettings(const StepSettings& s) {
     fail(who, "contacts.absoluteReach", s.contacts.absoluteReach, "[0, inf)");
   if (!(s.contacts.minGap >= 0 && std::isfinite(s.contacts.minGap)))
     fail(who, "contacts.minGap", s.contacts.minGap, "[0, inf)");
+  if (!(s.staticRegularization >= 0 && s.staticRegularization <= 1e-2))
+    fail(who, "staticRegularization", s.staticRegularization, "[0, 1e-2]");
+  if (!(s.mechanismBound > 0)) fail(who, "mechanismBound", s.mechanismBound, "(0, inf)");
   validate(s.solver);
 }
 
@@ -87,6 +90,8 @@ void validateScene(const Scene& scene) {
     const double len = wall.normal.norm();
     if (!(len > 0)) fail(who, "|normal|", len, "(0, inf)");
     requireFrictionAngle(who, wall.frictionAngle);
+    requireFinite(who, "force", wall.force);
+    if (!(std::isfinite(wall.mass) && wall.mass >= 0)) fail(who, "mass", wall.mass, "[0, inf)");
   }
 }
 

@@ -158,7 +158,8 @@ TEST(PaperSliding, QuasiStaticDilationLayerOnFirstIncrementOnly) {
     const double lift = r.discs[0].pos.y() - scene.discs[0].pos.y();
     EXPECT_NEAR(lift, inc == 1 ? mu * du : 0.0, 1e-8) << "increment " << inc;
     EXPECT_NEAR(r.discs[0].pos.y(), 1.0 + mu * du, 1e-8);
-    EXPECT_NEAR(r.contacts[0].p, scene.discs[0].mass * 9.81, 1e-6 * scene.discs[0].mass * 9.81);
+    // Up to the static regularisation's force epsilon * lift / L (StepSettings::staticRegularization).
+    EXPECT_NEAR(r.contacts[0].p, scene.discs[0].mass * 9.81, 1e-5 * scene.discs[0].mass * 9.81);
     ContactDynamics::apply(r, scene);
   }
 }

@@ -76,7 +76,9 @@ inline KktReport checkKkt(const Scene& scene, const StepSettings& s, const StepR
     const DiscState& o = r.discs[i];
     const double dx[3] = {o.pos.x() - d.pos.x(), o.pos.y() - d.pos.y(), o.angle - d.angle};
     for (int k = 0; k < 3; ++k) {
-      const double h = (k < 2 ? d.mass : d.inertia) * hf;
+      // The static limit's regularising inertia epsilon (scaled: F per mean radius) is part of the problem.
+      const double h = dynamic ? (k < 2 ? d.mass : d.inertia) * hf
+                               : s.staticRegularization * r.forceScale / (k < 2 ? r.lengthScale : 1.0 / r.lengthScale);
       const double v0 = k < 2 ? d.vel[k] : d.angVel;
       const double f = (k < 2 ? fext[k] : d.torque) + h * v0 * (dynamic ? s.dt : 0.0);
       residual[i][k] = h * dx[k] - f;
@@ -104,11 +106,26 @@ inline KktReport checkKkt(const Scene& scene, const StepSettings& s, const StepR
     rep.cone = std::max({rep.cone, (std::abs(c.q) - c.mu * c.p) / F, -c.p / F});
     rep.complementarity = std::max(rep.complementarity, c.p * std::max(0.0, -viol) / (F * L));
   }
+  // Force-controlled walls: their force balanced by their contacts' normal forces.
+  for (int w = 0; w < static_cast<int>(scene.walls.size()); ++w) {
+    const Wall& wall = scene.walls[w];
+    if (!wall.forceControlled) continue;
+    double carried = 0.0;
+    for (const ContactResult& c : r.contacts)
+      if (c.wall && c.indexB == w) carried += c.p;
+    const double moved = wall.normal.normalized().dot(r.wallPoints[w] - wall.point);
+    const double inertia = dynamic ? wall.mass * hf * (moved - s.dt * wall.normal.normalized().dot(wall.vel)) : 0.0;
+    const double e = std::abs(carried + inertia - wall.force) / F;
+    if (e > rep.equilibrium) {
+      rep.equilibrium = e;
+      rep.worst = "wall " + std::to_string(wall.id);
+    }
+  }
   for (int i = 0; i < n; ++i) {
     const Disc& d = scene.discs[i];
     const bool rotLocked = s.model == ContactModel::RotationsLocked;
     for (int k = 0; k < 3; ++k) {
-      const bool blocked = (d.blocked & (1 << k)) != 0 || (k == 2 && rotLocked);
+      const bool blocked = (d.blocked & (1 << k)) != 0 || (k == 2 && (rotLocked || s.model == ContactModel::Frictionless));
       if (blocked) continue;
       const double scale = k < 2 ? F : F * L;
       const double e = std::abs(residual[i][k]) / scale;
