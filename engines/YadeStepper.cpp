@@ -56,6 +56,8 @@ YadeStepper::YadeStepper(const bp::dict& d) {
   if (gz != 0.0) throw InputError("gravity[2] = " + std::to_string(gz) + ": gcd is 2D for now, gravity must lie in the xy plane");
   s.gravity = Vec2(gx, gy);
   s.mode = get<bool>(d, "static", false) ? StepMode::Static : StepMode::Dynamic;
+  s.staticRegularization = get<double>(d, "staticRegularization", s.staticRegularization);
+  s.mechanismBound = get<double>(d, "mechanismBound", s.mechanismBound);
   if (get<bool>(d, "frictionless", false))
     s.model = ContactModel::Frictionless;
   else
@@ -95,6 +97,9 @@ void YadeStepper::readScene(const bp::object& O) {
     Vector3 pos;
     Vector3 vel;
     double friction;
+    bool forceControlled;
+    double force;  // along +axis
+    double mass;
   };
   std::vector<PendingWall> walls;
   for (long k = 0; k < nb; ++k) {
@@ -141,11 +146,14 @@ void YadeStepper::readScene(const bp::object& O) {
       const int axis = bp::extract<int>(shape.attr("axis"));
       const int sense = bp::extract<int>(shape.attr("sense"));
       if (axis == 2) bodyError(id, "a Wall with axis 2 (normal z) has no meaning for discs in the xy plane");
-      if (bp::extract<bool>(b.attr("dynamic")))
-        bodyError(id, "a dynamic Wall: force-controlled walls are not supported yet (make it non-dynamic and "
-                      "prescribe its velocity)");
+      // A wall free along its own axis (blockedDOFs without 'x' or 'y') is a force-controlled platen,
+      // loaded by its O.forces force along the axis; otherwise it moves with its velocity.
+      const std::string blocked = bp::extract<std::string>(state.attr("blockedDOFs"));
+      const bool free = blocked.find(axis == 0 ? 'x' : 'y') == std::string::npos;
+      const Vector3 f = bp::extract<Vector3>(forces.attr("f")(id));
       walls.push_back({id, axis, sense, state, bp::extract<Vector3>(state.attr("pos")),
-                       bp::extract<Vector3>(state.attr("vel")), frictionAngle(b, id)});
+                       bp::extract<Vector3>(state.attr("vel")), frictionAngle(b, id), free, f[axis],
+                       bp::extract<double>(state.attr("mass"))});
     } else {
       bodyError(id, "shape " + kind + " is not supported (gcd handles Sphere and Wall)");
     }
@@ -166,6 +174,9 @@ void YadeStepper::readScene(const bp::object& O) {
     w.normal[pw.axis] = sense;
     w.vel = Vec2(pw.vel.x(), pw.vel.y());
     w.frictionAngle = pw.friction;
+    w.forceControlled = pw.forceControlled;
+    w.force = pw.force * sense;  // along the inward normal
+    w.mass = pw.forceControlled ? std::max(pw.mass, 0.0) : 0.0;
     scene_.walls.push_back(w);
     wallBodies_.push_back({pw.id, pw.state, pw.pos.z()});
   }
@@ -186,9 +197,11 @@ void YadeStepper::writeScene(double dt) {
   }
   for (size_t w = 0; w < wallBodies_.size(); ++w) {
     const bp::object& st = wallBodies_[w].state;
-    const Vector3 pos = bp::extract<Vector3>(st.attr("pos"));
     const Vector3 vel = bp::extract<Vector3>(st.attr("vel"));
-    bp::setattr(st, "pos", bp::object(Vector3(pos + dt * vel)));
+    const Vec2& p = last_.wallPoints[w];
+    const Vec2& v = last_.wallVelocities[w];
+    bp::setattr(st, "pos", bp::object(Vector3(p.x(), p.y(), wallBodies_[w].z + dt * vel.z())));
+    if (scene_.walls[w].forceControlled) bp::setattr(st, "vel", bp::object(Vector3(v.x(), v.y(), vel.z())));
   }
 }
 
@@ -249,6 +262,10 @@ bp::dict YadeStepper::info() const {
   d["readSeconds"] = readSeconds_;
   d["writeSeconds"] = writeSeconds_;
   d["maxOverlap"] = maxOverlap_;
+  bp::dict wallForces;
+  for (size_t w = 0; w < scene_.walls.size() && w < last_.wallForces.size(); ++w)
+    wallForces[scene_.walls[w].id] = bp::make_tuple(last_.wallForces[w].x(), last_.wallForces[w].y());
+  d["wallForces"] = wallForces;
   d["discs"] = static_cast<int>(scene_.discs.size());
   d["walls"] = static_cast<int>(scene_.walls.size());
   return d;

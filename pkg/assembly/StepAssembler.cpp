@@ -70,7 +70,15 @@ ReachInput stepReach(const Scene& scene, const StepSettings& s) {
     reach.discReach[i] = u;
   }
   reach.wallReach.resize(scene.walls.size());
-  for (size_t w = 0; w < scene.walls.size(); ++w) reach.wallReach[w] = s.dt * scene.walls[w].vel;
+  for (size_t w = 0; w < scene.walls.size(); ++w) {
+    const Wall& wall = scene.walls[w];
+    Vec2 u = s.dt * wall.vel;
+    // A force-controlled platen with mass also accelerates under its force; a massless or static one has
+    // no free flight to bound its motion: minGap covers it (its increments are small by construction).
+    if (wall.forceControlled && s.mode == StepMode::Dynamic && wall.mass > 0)
+      u += s.theta * s.dt * s.dt * wall.force / wall.mass * wall.normal.normalized();
+    reach.wallReach[w] = u;
+  }
   return reach;
 }
 

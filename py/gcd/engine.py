@@ -20,6 +20,8 @@ SETTINGS = {
     "acceptableTolerance": 1e-4,   # a stalled solve below this is "almost solved" and accepted
     "maxIterations": 50,           # interior-point iterations per step
     "static": False,               # static limit dt -> infinity (eq. 35): O.dt is a pseudo-time increment
+    "staticRegularization": 1e-3,  # static limit: small inertia on the discs (scaled), see README
+    "mechanismBound": 10.0,        # static limit: a disc moving more mean radii than this is a mechanism
     "rolling": True,               # rotations free (eq. 33); False: rotations locked (section 3.1)
     "frictionless": False,         # eq. (13): friction angles ignored
     "reachFactor": 2.0,            # potential contacts: safety factor on the relative free-flight motion
@@ -87,6 +89,23 @@ def _run(label, key):
             "(tolerance %g); no body was moved. gcd.info(%r) has the diagnostics."
             % (O.iter, d["status"], d["iterations"], d["residual"], json.loads(key)["tolerance"], label), d)
     s.lastIter = O.iter
+
+
+def wallForces(label=_LABEL):
+    """Total contact force (fx, fy) on every Wall body after the last step, by body id."""
+    return info(label).get("wallForces", {})
+
+
+def setPlatenForce(O, wallId, force):
+    """Makes Wall `wallId` a force-controlled platen: it is freed along its axis (its displacement becomes an
+    unknown of every step) and loaded by `force` along the axis (signed, global frame; e.g. +F pushes an
+    x-wall towards +x) through a permanent force in O.forces. Call again to change the force."""
+    b = O.bodies[wallId]
+    axis = b.shape.axis
+    b.state.blockedDOFs = "yzXYZ" if axis == 0 else "xzXYZ"
+    f = [0.0, 0.0, 0.0]
+    f[axis] = float(force)
+    O.forces.setPermF(wallId, tuple(f))
 
 
 def info(label=_LABEL):

@@ -1,0 +1,146 @@
+"""Biaxial test with gcd in the static limit: the paper's section 5.2 (Figs. 10-12).
+
+    yade-double -n -x examples/biaxial.py --out DIR [--particles 1000] [--mu 0.577] [--steps 150]
+                                                    [--strain 0.15] [--sigma3 125]
+
+A square specimen of about 1,000 discs (d_max/d_min = 2.3) is compressed isotropically to sigma3 with gcd
+(frictionless dynamic steps), then sheared in the static limit (eq. 35): the top platen moves down in equal
+increments to an axial strain of 15 %, the right platen is force-controlled at sigma3 times the current
+height. Writes to DIR: the stress-ratio and volumetric-strain curves (PNG, CSV), the initial and final
+configuration (PNG) and summary.json. --particles 26000 runs the paper's large specimen (Figs. 13-14).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+import time
+
+import yade
+
+import gcd
+from gcd import biaxial
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import PatchCollection  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+
+def parseArgs(argv):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", required=True)
+    p.add_argument("--particles", type=int, default=1000)
+    p.add_argument("--mu", type=float, default=math.tan(math.radians(30.0)))
+    p.add_argument("--steps", type=int, default=150)
+    p.add_argument("--strain", type=float, default=0.15)
+    p.add_argument("--sigma3", type=float, default=125.0)
+    p.add_argument("--seed", type=int, default=1)
+    return p.parse_args(argv)
+
+
+def configuration(O, spec, path, title, colour):
+    d = [(O.bodies[i].state.pos[0], O.bodies[i].state.pos[1], O.bodies[i].shape.radius) for i in spec.discs]
+    fig, ax = plt.subplots(figsize=(6, 6))
+    ax.add_collection(PatchCollection([Circle((x, y), r) for x, y, r in d], facecolor=colour, edgecolor="k",
+                                      linewidth=0.2))
+    W, H = spec.width(O), spec.height(O)
+    ax.plot([0, W, W, 0, 0], [0, 0, H, H, 0], "k-", lw=1.5)
+    ax.set_xlim(-0.05 * W, 1.15 * W)
+    ax.set_ylim(-0.05 * H, 1.1 * H)
+    ax.set_aspect("equal")
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main(argv):
+    args = parseArgs(argv)
+    os.makedirs(args.out, exist_ok=True)
+    O = yade.wrapper.Omega()
+    t0 = time.time()
+    spec = biaxial.buildSpecimen(O, particles=args.particles, sigma3=args.sigma3, seed=args.seed)
+    prep = time.time() - t0
+    O.materials[spec.material].frictionAngle = math.atan(args.mu)
+    W0, H0 = spec.width(O), spec.height(O)
+    porosity0 = spec.porosity(O)
+    # Colour by initial column, to see the deformation field (Fig. 12).
+    xs = [O.bodies[i].state.pos[0] for i in spec.discs]
+    colour = [("#2e86c1" if int(x / W0 * 10) % 2 else "#f5b041") for x in xs]
+    configuration(O, spec, os.path.join(args.out, "initial.png"), "initial, porosity %.3f" % porosity0, colour)
+
+    engine = gcd.ContactDynamicsEngine(static=True, label="gcdBiaxial")
+    O.engines = [engine]
+    O.dt = 1.0  # pseudo-time
+    dz = args.strain * H0 / args.steps
+    O.bodies[spec.top].state.blockedDOFs = "xyzXYZ"
+    O.bodies[spec.top].state.vel = (0, -dz, 0)
+    O.forces.setPermF(spec.top, (0, 0, 0))
+    rows, iterations, failed, stepTimes = [], [], 0, []
+    wall = time.time()
+    for k in range(1, args.steps + 1):
+        gcd.setPlatenForce(O, spec.right, -args.sigma3 * spec.height(O))
+        try:
+            O.step()
+        except RuntimeError as e:
+            failed += 1
+            print("step %d failed: %s" % (k, str(e).splitlines()[0][:160]), flush=True)
+            break
+        d = engine.info()
+        iterations.append(d["iterations"])
+        stepTimes.append(d["stepSeconds"])
+        s1, s3 = spec.stresses(O, "gcdBiaxial")
+        ea = (H0 - spec.height(O)) / H0
+        ev = (spec.width(O) * spec.height(O) - W0 * H0) / (W0 * H0)  # dilation positive
+        sinphi = (s1 - args.sigma3) / (s1 + args.sigma3)
+        rows.append((ea, s1, s3, sinphi, math.degrees(math.asin(max(-1.0, min(1.0, sinphi)))), ev))
+        print("step %3d/%d  eps_a %.4f  sigma1 %8.2f  sigma3 %7.2f  sin(phi) %.3f  eps_v %+.4f  %s in %2d "
+              "iterations, %.3f s" % (k, args.steps, ea, s1, s3, sinphi, ev, d["status"], d["iterations"],
+                                       d["stepSeconds"]), flush=True)
+    wallTime = time.time() - wall
+    configuration(O, spec, os.path.join(args.out, "final.png"),
+                  "axial strain %.3f" % (rows[-1][0] if rows else 0.0), colour)
+    with open(os.path.join(args.out, "curves.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["axial_strain", "sigma1", "sigma3", "sin_phi", "phi_deg", "volumetric_strain"])
+        for r in rows:
+            w.writerow(["%.6g" % v for v in r])
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6, 7), sharex=True)
+    a1.plot([r[0] for r in rows], [r[3] for r in rows], "b-")
+    a1.set_ylabel("sin phi = (s1 - s3)/(s1 + s3)")
+    a1.set_title("biaxial test, %d discs, mu = %.3f" % (len(spec.discs), args.mu))
+    a1.grid(True)
+    a2.plot([r[0] for r in rows], [r[5] for r in rows], "r-")
+    a2.set_xlabel("axial strain")
+    a2.set_ylabel("volumetric strain (dilation > 0)")
+    a2.grid(True)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, "curves.png"), dpi=120)
+    plt.close(fig)
+    phis = [r[4] for r in rows]
+    tail = [r[4] for r in rows if r[0] >= 0.8 * args.strain] or phis[-1:]
+    summary = {
+        "particles": len(spec.discs),
+        "steps": len(rows),
+        "mu": args.mu,
+        "sigma3": args.sigma3,
+        "initial_porosity": porosity0,
+        "peak_friction_angle_deg": max(phis) if phis else None,
+        "residual_friction_angle_deg": sum(tail) / len(tail) if tail else None,
+        "wall_time_s": wallTime,
+        "preparation_time_s": prep,
+        "seconds_per_step": sum(stepTimes) / max(1, len(stepTimes)),
+        "ipm_iterations_mean": sum(iterations) / max(1, len(iterations)),
+        "ipm_iterations_max": max(iterations) if iterations else 0,
+        "failed_steps": failed,
+    }
+    with open(os.path.join(args.out, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=2)
+    print(json.dumps(summary), flush=True)
+
+
+main(sys.argv[1:])
