@@ -69,6 +69,10 @@ YadeStepper::YadeStepper(const bp::dict& d) {
   if (tri != "regular" && tri != "delaunay")
     throw InputError("triangulation = '" + tri + "' is outside its allowed values ('regular', 'delaunay')");
   s.contacts.triangulation = tri == "regular" ? TriangulationKind::Regular : TriangulationKind::Delaunay;
+  const std::string edges = get<std::string>(d, "edges", "auto");
+  if (edges != "auto" && edges != "always" && edges != "never")
+    throw InputError("edges = '" + edges + "' is outside its allowed values ('auto', 'always', 'never')");
+  s.contacts.edges = edges == "auto" ? EdgePolicy::Auto : edges == "always" ? EdgePolicy::Always : EdgePolicy::Never;
   SolverSettings& v = s.solver;
   v.tolerance = get<double>(d, "tolerance", v.tolerance);
   v.acceptableTolerance = get<double>(d, "acceptableTolerance", std::max(v.acceptableTolerance, v.tolerance));

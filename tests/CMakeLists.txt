@@ -26,6 +26,10 @@ if(GCD_BUILD_PYTHON)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/column_collapse.py
                    --out ${CMAKE_BINARY_DIR}/test-output/column --particles 150 --steps 10)
   set_tests_properties(example_column_collapse_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
+  add_test(NAME example_biaxial_small
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/biaxial.py
+                   --out ${CMAKE_BINARY_DIR}/test-output/biaxial --particles 200 --steps 10 --strain 0.02)
+  set_tests_properties(example_biaxial_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
 endif()
 if(GCD_BUILD_BENCH)
   add_test(NAME bench_smoke COMMAND gcd-bench --particles 300)

@@ -58,6 +58,8 @@ ReachInput stepReach(const Scene& scene, const StepSettings& s) {
   reach.reachFactor = s.contacts.reachFactor;
   reach.absoluteReach = s.contacts.absoluteReach;
   reach.minGap = s.contacts.minGap;
+  reach.allEdges = s.contacts.edges == EdgePolicy::Always ||
+                   (s.contacts.edges == EdgePolicy::Auto && s.mode == StepMode::Static);
   reach.discReach.resize(scene.discs.size());
   for (size_t i = 0; i < scene.discs.size(); ++i) {
     const Disc& d = scene.discs[i];

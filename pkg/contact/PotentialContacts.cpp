@@ -153,6 +153,12 @@ struct PotentialContactFinder::Impl {
       const double ci = (reach.reachFactor + reach.absoluteReach) * 2.0 * ui + reach.minGap * rMean;
       const double ri = searchRadius(di.radius, rMax, ci);
       const double ri2 = ri * ri;
+      if (reach.allEdges) {
+        auto circ = tri.incident_vertices(handle[i]), done = circ;
+        do {
+          if (!tri.is_infinite(circ) && circ->info() > i) pairs.push_back({i, circ->info(), 1});
+        } while (++circ != done);
+      }
       stack.assign(1, handle[i]);
       stamp[i] = i + 1;
       bool source = true;

@@ -14,6 +14,10 @@
 // touching pair and is the whole criterion in a static packing. It is a heuristic: the paper (2.8) notes that
 // a pair missed this way costs a penetration that the next step corrects, and that the time step controls it.
 //
+// Edges. In the static limit (EdgePolicy::Auto) every edge of the triangulation is a potential contact as
+// well, whatever its gap, as in the paper: with no inertia a grain that loses its equilibrium can travel far
+// within one increment, and the triangulation still names the grains it can meet across a void.
+//
 // Completeness. Every pair satisfying the criterion is found, not only triangulation edges: the segment
 // between the centres of such a pair crosses only cells of discs near the segment: power cells of discs
 // within R_i = r_i + 2 r_max + 2 C_i of centre i, Voronoi cells of centres within 1.5 (r_i + r_max + C_i),
@@ -33,6 +37,14 @@ enum class TriangulationKind {
   Delaunay,  ///< plain Delaunay triangulation of the centres, as in the paper
 };
 
+/// Whether every edge of the triangulation is a potential contact whatever its gap (the paper's 2.8
+/// definition) on top of the gap criterion.
+enum class EdgePolicy {
+  Auto,    ///< in the static limit only, where no inertia bounds how far a grain moves in one increment
+  Always,
+  Never,
+};
+
 struct ContactSettings {
   /// Safety factor on the relative free-flight displacement. Range >= 0.
   double reachFactor = 2.0;
@@ -41,6 +53,7 @@ struct ContactSettings {
   /// Gap always kept, in mean radii. Range >= 0.
   double minGap = 0.1;
   TriangulationKind triangulation = TriangulationKind::Regular;
+  EdgePolicy edges = EdgePolicy::Auto;
 };
 
 /// One potential contact. For disc-disc, normal = (x_j - x_i)/|x_j - x_i| points from disc i to disc j; for
@@ -60,6 +73,7 @@ struct ReachInput {
   double reachFactor = 2.0;
   double absoluteReach = 0.5;
   double minGap = 0.1;          ///< in mean radii
+  bool allEdges = false;        ///< add every triangulation edge whatever its gap
 };
 
 class PotentialContactFinder {

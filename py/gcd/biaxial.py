@@ -41,7 +41,7 @@ class Specimen:
 
 
 def buildSpecimen(O, particles=1000, sigma3=125.0, rMean=1.0, sizeRatio=2.3, density=1.0, seed=1,
-                  compressionSteps=60, verbose=True):
+                  compressionSteps=120, verbose=True):
     """Deposits `particles` discs in a square box and compresses them isotropically to sigma3 (frictionless,
     dynamic gcd steps). Returns a Specimen at rest, friction still zero."""
     O.reset()
@@ -73,12 +73,17 @@ def buildSpecimen(O, particles=1000, sigma3=125.0, rMean=1.0, sizeRatio=2.3, den
         O.bodies[w].state.mass = 0.05 * mass
     engine = ContactDynamicsEngine(label="gcdCompression")
     O.engines = [engine]
-    # Time step: the platen under sigma3 * width with 5% of the mass travels ~a radius per step at first.
-    O.dt = math.sqrt(2.0 * rMean * 0.05 * mass / (sigma3 * width))
+    # Gentle compression: the free platen would travel a tenth of a radius in the first step, and every ten
+    # steps all motion is stopped (a quasi-static relaxation), so no grain is ever driven through a wall.
+    O.dt = math.sqrt(0.2 * rMean * 0.05 * mass / (sigma3 * width))
     for k in range(compressionSteps):
         setPlatenForce(O, right, -sigma3 * spec.height(O))
         setPlatenForce(O, topId, -sigma3 * spec.width(O))
         O.step()
+        if k % 10 == 9:
+            for i in ids + [right, topId]:
+                O.bodies[i].state.vel = (0, 0, 0)
+                O.bodies[i].state.angVel = (0, 0, 0)
     for i in ids:
         O.bodies[i].state.vel = (0, 0, 0)
         O.bodies[i].state.angVel = (0, 0, 0)

@@ -28,6 +28,7 @@ SETTINGS = {
     "absoluteReach": 0.5,          # potential contacts: factor on the summed free-flight motion
     "minGap": 0.1,                 # potential contacts: gap always kept, in mean radii
     "triangulation": "regular",    # 'regular' (weighted, r^2) or 'delaunay'
+    "edges": "auto",               # every triangulation edge a potential contact: 'auto' (static only), 'always', 'never'
     "stepFraction": 0.99,          # fraction to the boundary per interior-point step
     "centralityCorrectors": 2,     # Gondzio correctors per iteration
 }
