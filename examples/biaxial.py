@@ -1,7 +1,7 @@
 """Biaxial test with gcd in the static limit: the paper's section 5.2 (Figs. 10-12).
 
     yade-double -n -x examples/biaxial.py --out DIR [--particles 1000] [--mu 0.577] [--steps 150]
-                                                    [--strain 0.15] [--sigma3 125]
+                                                    [--strain 0.15] [--sigma3 125] [--compression-steps 120]
 
 A square specimen of about 1,000 discs (d_max/d_min = 2.3) is compressed isotropically to sigma3 with gcd
 (frictionless dynamic steps), then sheared in the static limit (eq. 35): the top platen moves down in equal
@@ -39,6 +39,7 @@ def parseArgs(argv):
     p.add_argument("--strain", type=float, default=0.15)
     p.add_argument("--sigma3", type=float, default=125.0)
     p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--compression-steps", type=int, default=120, help="dynamic steps of isotropic compression")
     return p.parse_args(argv)
 
 
@@ -63,7 +64,8 @@ def main(argv):
     os.makedirs(args.out, exist_ok=True)
     O = yade.wrapper.Omega()
     t0 = time.time()
-    spec = biaxial.buildSpecimen(O, particles=args.particles, sigma3=args.sigma3, seed=args.seed)
+    spec = biaxial.buildSpecimen(O, particles=args.particles, sigma3=args.sigma3, seed=args.seed,
+                                 compressionSteps=args.compression_steps)
     prep = time.time() - t0
     O.materials[spec.material].frictionAngle = math.atan(args.mu)
     W0, H0 = spec.width(O), spec.height(O)
