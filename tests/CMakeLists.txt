@@ -30,6 +30,11 @@ if(GCD_BUILD_PYTHON)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/biaxial.py
                    --out ${CMAKE_BINARY_DIR}/test-output/biaxial --particles 200 --steps 10 --strain 0.02)
   set_tests_properties(example_biaxial_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
+  add_test(NAME example_compare_soft_dem_small
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/compare_soft_dem.py
+                   --out ${CMAKE_BINARY_DIR}/test-output/compare --particles 100 --steps 20 --tbar 1.0
+                   --youngs 1e7 --max-soft-steps 3000)
+  set_tests_properties(example_compare_soft_dem_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
 endif()
 if(GCD_BUILD_BENCH)
   add_test(NAME bench_smoke COMMAND gcd-bench --particles 300)
