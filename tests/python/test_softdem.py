@@ -29,13 +29,14 @@ def test_soft_engines_are_yades_standard_set(O):
 
 
 def test_both_engines_integrate_the_same_free_fall(O):
-    # 50 ms of free fall from 20 mm (contact would come at 62 ms): leapfrog to round-off of the exact
-    # parabola to its discrete solution x0 - g dt^2 n (n + 1) / 2.
+    # 50 ms of free fall from 20 mm (contact would come at 62 ms): YADE's leapfrog within its start-up error
+    # g dt t / 2 of the exact parabola, gcd's theta = 1 step exactly on its discrete solution
+    # x0 - g dt^2 n (n + 1) / 2.
     a, dt = drop(O, "soft", young=1e7)
     n = int(round(0.05 / dt))
     O.run(n, True)
     t = n * dt
-    assert O.bodies[a].state.pos[1] == pytest.approx(0.02 - 0.5 * 9.81 * t * t, abs=1e-3 * 9.81 * dt * t)
+    assert O.bodies[a].state.pos[1] == pytest.approx(0.02 - 0.5 * 9.81 * t * t, abs=9.81 * dt * t)
     O.reset()
     a, dt = drop(O, "gcd", dt=0.005)
     O.run(10, True)
