@@ -75,35 +75,10 @@ def main(argv):
     colour = [("#2e86c1" if int(x / W0 * 10) % 2 else "#f5b041") for x in xs]
     configuration(O, spec, os.path.join(args.out, "initial.png"), "initial, porosity %.3f" % porosity0, colour)
 
-    engine = gcd.ContactDynamicsEngine(static=True, label="gcdBiaxial")
-    O.engines = [engine]
-    O.dt = 1.0  # pseudo-time
-    dz = args.strain * H0 / args.steps
-    O.bodies[spec.top].state.blockedDOFs = "xyzXYZ"
-    O.bodies[spec.top].state.vel = (0, -dz, 0)
-    O.forces.setPermF(spec.top, (0, 0, 0))
-    rows, iterations, failed, stepTimes = [], [], 0, []
-    wall = time.time()
-    for k in range(1, args.steps + 1):
-        gcd.setPlatenForce(O, spec.right, -args.sigma3 * spec.height(O))
-        try:
-            O.step()
-        except RuntimeError as e:
-            failed += 1
-            print("step %d failed: %s" % (k, str(e).splitlines()[0][:160]), flush=True)
-            break
-        d = engine.info()
-        iterations.append(d["iterations"])
-        stepTimes.append(d["stepSeconds"])
-        s1, s3 = spec.stresses(O, "gcdBiaxial")
-        ea = (H0 - spec.height(O)) / H0
-        ev = (spec.width(O) * spec.height(O) - W0 * H0) / (W0 * H0)  # dilation positive
-        sinphi = (s1 - args.sigma3) / (s1 + args.sigma3)
-        rows.append((ea, s1, s3, sinphi, math.degrees(math.asin(max(-1.0, min(1.0, sinphi)))), ev))
-        print("step %3d/%d  eps_a %.4f  sigma1 %8.2f  sigma3 %7.2f  sin(phi) %.3f  eps_v %+.4f  %s in %2d "
-              "iterations, %.3f s" % (k, args.steps, ea, s1, s3, sinphi, ev, d["status"], d["iterations"],
-                                       d["stepSeconds"]), flush=True)
-    wallTime = time.time() - wall
+    res = biaxial.shearStatic(O, spec, steps=args.steps, strain=args.strain, sigma3=args.sigma3,
+                              log=lambda line: print(line, flush=True))
+    rows, iterations, failed, stepTimes = res["rows"], res["iterations"], res["failed"], res["stepSeconds"]
+    wallTime = res["wallTime"]
     configuration(O, spec, os.path.join(args.out, "final.png"),
                   "axial strain %.3f" % (rows[-1][0] if rows else 0.0), colour)
     with open(os.path.join(args.out, "curves.csv"), "w", newline="") as f:

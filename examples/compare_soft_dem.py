@@ -1,12 +1,15 @@
 """The column collapse with gcd and with YADE's soft-contact DEM, from the same initial packing.
 
     yade-double -n -x examples/compare_soft_dem.py --out DIR [--particles 1500] [--youngs 1e7 7e10]
-                                                   [--max-soft-steps 100000]
+                                                   [--max-soft-steps 100000] [--case column biaxial]
 
 Runs gcd (100 steps of dt-bar = 0.04 to t-bar = 4) and the soft engines for each Young's modulus to the same
 physical time. A soft run that would need more than --max-soft-steps steps is run for that many steps and
 its wall time extrapolated by steps (`extrapolated: true`; no runout then). Writes deposits.png (deposits
-overlaid), profiles.png (surface profiles) and summary.json with one entry per run.
+overlaid), profiles.png (surface profiles) and summary.json with one entry per run. The biaxial case shears
+one isotropically compressed specimen with gcd (static limit) and with the soft engines (top wall at a
+quasi-static speed, right wall servo-controlled to sigma3): biaxial_curves.png, and `biaxial_runs` in
+summary.json.
 """
 import argparse
 import json
@@ -17,7 +20,7 @@ import time
 
 import yade
 
-from gcd import collapse, softdem
+from gcd import biaxial, collapse, softdem
 
 import matplotlib
 
@@ -37,13 +40,68 @@ def parseArgs(argv):
     p.add_argument("--tbar", type=float, default=4.0)
     p.add_argument("--youngs", type=float, nargs="+", default=[1e7, 7e10])
     p.add_argument("--max-soft-steps", type=int, default=100000)
+    p.add_argument("--case", nargs="+", choices=["column", "biaxial"], default=["column", "biaxial"])
+    p.add_argument("--biaxial-particles", type=int, default=1000)
+    p.add_argument("--biaxial-steps", type=int, default=150, help="gcd static increments")
+    p.add_argument("--biaxial-max-soft-steps", type=int, default=200000)
     return p.parse_args(argv)
+
+
+def biaxialCase(O, args):
+    """The biaxial test with gcd (static limit) and with YADE's soft DEM (servo-controlled walls), from the
+    same isotropically compressed specimen. Returns the summary entries; writes biaxial_curves.png."""
+    mu = math.tan(math.radians(30.0))
+    spec = biaxial.buildSpecimen(O, particles=args.biaxial_particles)
+    O.materials[spec.material].frictionAngle = math.atan(mu)
+    O.saveTmp("biaxial")
+    log = lambda line: print(line, flush=True)  # noqa: E731
+    gcdRun = biaxial.shearStatic(O, spec, steps=args.biaxial_steps, log=log)
+    O.loadTmp("biaxial")
+    softRun = biaxial.shearSoft(O, spec, maxSteps=args.biaxial_max_soft_steps, log=log)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.5, 7), sharex=True)
+    for name, run, style in (("gcd (static limit)", gcdRun, "b-"),
+                             ("soft DEM, E = %.3g" % softRun["young"], softRun, "r-")):
+        rows = run["rows"]
+        a1.plot([r[0] for r in rows], [r[3] for r in rows], style, label=name)
+        a2.plot([r[0] for r in rows], [r[5] for r in rows], style, label=name)
+    a1.set_ylabel("sin phi = (s1 - s3)/(s1 + s3)")
+    a1.set_title("biaxial test, %d discs, mu = tan 30" % len(spec.discs))
+    a1.grid(True)
+    a1.legend()
+    a2.set_xlabel("axial strain")
+    a2.set_ylabel("volumetric strain (dilation > 0)")
+    a2.grid(True)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, "biaxial_curves.png"), dpi=120)
+    plt.close(fig)
+
+    def angles(rows):
+        phis = [r[4] for r in rows]
+        strain = rows[-1][0] if rows else 0.0
+        tail = [r[4] for r in rows if r[0] >= 0.8 * strain] or phis[-1:]
+        return (max(phis) if phis else None), (sum(tail) / len(tail) if tail else None)
+
+    entries = []
+    for engine, run in (("gcd", gcdRun), ("soft", softRun)):
+        peak, residual = angles(run["rows"])
+        entries.append({"engine": engine, "young": run.get("young"), "steps": run.get("steps", len(run["rows"])),
+                        "dt": run.get("dt", 1.0), "wall_time_s": run["wallTime"],
+                        "extrapolated": run.get("extrapolated", False),
+                        "axial_strain_reached": run["rows"][-1][0] if run["rows"] else 0.0,
+                        "peak_friction_angle_deg": peak, "residual_friction_angle_deg": residual})
+        print(json.dumps(entries[-1]), flush=True)
+    return entries
 
 
 def main(argv):
     args = parseArgs(argv)
     os.makedirs(args.out, exist_ok=True)
     O = yade.wrapper.Omega()
+    biaxialRuns = biaxialCase(O, args) if "biaxial" in args.case else []
+    if "column" not in args.case:
+        with open(os.path.join(args.out, "summary.json"), "w") as f:
+            json.dump({"runs": [], "biaxial_runs": biaxialRuns}, f, indent=2)
+        return
     g = 9.81
     column = collapse.buildColumn(O, particles=args.particles, aspect=args.aspect, mu=args.mu)
     h0, L0 = column.height(O), column.width
@@ -108,8 +166,8 @@ def main(argv):
     fig.savefig(os.path.join(args.out, "profiles.png"), dpi=130)
     plt.close(fig)
     with open(os.path.join(args.out, "summary.json"), "w") as f:
-        json.dump({"particles": len(column.discs), "aspect_ratio": h0 / L0, "t_bar": args.tbar, "runs": runs},
-                  f, indent=2)
+        json.dump({"particles": len(column.discs), "aspect_ratio": h0 / L0, "t_bar": args.tbar, "runs": runs,
+                   "biaxial_runs": biaxialRuns}, f, indent=2)
 
 
 main(sys.argv[1:])

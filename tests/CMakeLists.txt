@@ -33,7 +33,8 @@ if(GCD_BUILD_PYTHON)
   add_test(NAME example_compare_soft_dem_small
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/compare_soft_dem.py
                    --out ${CMAKE_BINARY_DIR}/test-output/compare --particles 100 --steps 20 --tbar 1.0
-                   --youngs 1e7 --max-soft-steps 3000)
+                   --youngs 1e7 --max-soft-steps 3000 --biaxial-particles 100 --biaxial-steps 5
+                   --biaxial-max-soft-steps 2000)
   set_tests_properties(example_compare_soft_dem_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
 endif()
 if(GCD_BUILD_BENCH)

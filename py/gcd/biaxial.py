@@ -6,6 +6,7 @@ with gcd itself (dynamic steps, frictionless grains, both platens force-controll
 static limit (eq. 35): each step is a pseudo-time increment of the top platen.
 """
 import math
+import time
 
 import numpy
 
@@ -15,6 +16,7 @@ from yade import utils
 from ._gcd import deposit
 from .collapse import discMassInertia
 from .engine import ContactDynamicsEngine, info, setPlatenForce, wallForces
+from . import softdem
 
 
 class Specimen:
@@ -96,3 +98,108 @@ def buildSpecimen(O, particles=1000, sigma3=125.0, rMean=1.0, sizeRatio=2.3, den
         print("specimen: %d discs, %.4g x %.4g, porosity %.3f, sigma1 %.4g sigma3 %.4g after isotropic "
               "compression" % (len(ids), spec.width(O), spec.height(O), spec.porosity(O), s1, s3), flush=True)
     return spec
+
+
+def _row(O, spec, W0, H0, s1, s3):
+    """(axial strain, sigma1, sigma3, sin phi (eq. 58, measured stresses), phi [deg], volumetric strain,
+    dilation positive)."""
+    ea = (H0 - spec.height(O)) / H0
+    ev = (spec.width(O) * spec.height(O) - W0 * H0) / (W0 * H0)
+    sinphi = (s1 - s3) / (s1 + s3)
+    return (ea, s1, s3, sinphi, math.degrees(math.asin(max(-1.0, min(1.0, sinphi)))), ev)
+
+
+def shearStatic(O, spec, steps=150, strain=0.15, sigma3=125.0, label="gcdBiaxial", log=print):
+    """Shears the specimen with gcd in the static limit: the top platen down by strain*H0/steps per
+    increment, the right platen at sigma3 times the current height. Returns a dict with rows (see _row),
+    iterations, stepSeconds, failed, wallTime."""
+    engine = ContactDynamicsEngine(static=True, label=label)
+    O.engines = [engine]
+    O.dt = 1.0  # pseudo-time
+    W0, H0 = spec.width(O), spec.height(O)
+    O.bodies[spec.top].state.blockedDOFs = "xyzXYZ"
+    O.bodies[spec.top].state.vel = (0, -strain * H0 / steps, 0)
+    O.forces.setPermF(spec.top, (0, 0, 0))
+    out = {"rows": [], "iterations": [], "stepSeconds": [], "failed": 0}
+    t0 = time.time()
+    for k in range(1, steps + 1):
+        setPlatenForce(O, spec.right, -sigma3 * spec.height(O))
+        try:
+            O.step()
+        except RuntimeError as e:
+            out["failed"] += 1
+            log("step %d failed: %s" % (k, str(e).splitlines()[0][:160]))
+            break
+        d = engine.info()
+        out["iterations"].append(d["iterations"])
+        out["stepSeconds"].append(d["stepSeconds"])
+        s1, s3 = spec.stresses(O, label)
+        row = _row(O, spec, W0, H0, s1, s3)
+        out["rows"].append(row)
+        log("step %3d/%d  eps_a %.4f  sigma1 %8.2f  sigma3 %7.2f  sin(phi) %.3f  eps_v %+.4f  %s in %2d "
+            "iterations, %.3f s" % (k, steps, row[0], s1, s3, row[3], row[5], d["status"], d["iterations"],
+                                     d["stepSeconds"]))
+    out["wallTime"] = time.time() - t0
+    return out
+
+
+def shearSoft(O, spec, strain=0.15, sigma3=125.0, young=None, inertialNumber=1e-3, consolidation=5000,
+              maxSteps=400000, samples=150, log=print):
+    """Shears the same specimen with YADE's soft-contact DEM (gcd.softdem): the top wall at a constant speed
+    chosen for a quasi-static inertial number, the right wall servo-controlled to sigma3 (its velocity
+    proportional to the stress error), after `consolidation` steps with both walls servo-controlled.
+    Young's modulus: 1e4 sigma3 by default (overlaps ~1e-4 of a radius). Runs at most maxSteps shear steps
+    (then `extrapolated` with the wall time scaled by steps). Returns a dict like shearStatic's, plus steps,
+    dt, young, extrapolated."""
+    young = 1e4 * sigma3 if young is None else young
+    for i in (spec.right, spec.top):
+        O.bodies[i].state.blockedDOFs = "xyzXYZ"
+        O.bodies[i].state.vel = (0, 0, 0)
+        O.forces.setPermF(i, (0, 0, 0))
+    dt = softdem.useEngine(O, "soft", young=young)
+    W0, H0 = spec.width(O), spec.height(O)
+    dMean = 2.0 * spec.rMean
+    density = O.materials[spec.material].density
+    rate = inertialNumber / (dMean * math.sqrt(density / sigma3))  # I = rate d sqrt(rho / p)
+    vTop = rate * H0
+    shearSteps = int(math.ceil(strain / (rate * dt)))
+    todo = min(shearSteps, maxSteps)
+    every = max(1, todo // samples)
+
+    smoothed = {}
+
+    def servo(wall, axis, target, vref):
+        # Wall speed proportional to the relative error of the smoothed stress (gain 5, at most 10 vref):
+        # too much stress moves the right wall out (+x) or the top wall up (+y).
+        f = abs(O.forces.f(wall)[axis])
+        length = spec.height(O) if axis == 0 else spec.width(O)
+        smoothed[wall] = 0.98 * smoothed.get(wall, f / length) + 0.02 * f / length
+        err = (smoothed[wall] - target) / target
+        v = [0.0, 0.0, 0.0]
+        v[axis] = vref * max(-10.0, min(10.0, 5.0 * err))
+        O.bodies[wall].state.vel = tuple(v)
+
+    for k in range(consolidation):
+        O.step()
+        servo(spec.right, 0, sigma3, vTop)
+        servo(spec.top, 1, sigma3, vTop)
+    O.bodies[spec.top].state.vel = (0, -vTop, 0)
+    W0, H0 = spec.width(O), spec.height(O)
+    out = {"rows": [], "iterations": [], "stepSeconds": [], "failed": 0, "steps": shearSteps, "dt": dt,
+           "young": young, "extrapolated": todo < shearSteps}
+    t0 = time.time()
+    for k in range(1, todo + 1):
+        O.step()
+        servo(spec.right, 0, sigma3, vTop)
+        top = abs(O.forces.f(spec.top)[1]) / spec.width(O)
+        smoothed[spec.top] = 0.98 * smoothed.get(spec.top, top) + 0.02 * top
+        if k % every == 0:
+            s1, s3 = smoothed[spec.top], smoothed[spec.right]
+            out["rows"].append(_row(O, spec, W0, H0, s1, s3))
+            if k % (every * 10) == 0:
+                r = out["rows"][-1]
+                log("soft step %d/%d  eps_a %.4f  sigma1 %.2f  sigma3 %.2f  sin(phi) %.3f  eps_v %+.4f"
+                    % (k, shearSteps, r[0], r[1], r[2], r[3], r[5]))
+    wall = time.time() - t0
+    out["wallTime"] = wall * shearSteps / todo
+    return out
