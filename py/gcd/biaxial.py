@@ -13,8 +13,7 @@ import numpy
 import yade
 from yade import utils
 
-from ._gcd import deposit
-from .collapse import discMassInertia
+from .collapse import appendDiscs, radiusRange
 from .engine import ContactDynamicsEngine, info, setPlatenForce, wallForces
 from . import softdem
 
@@ -47,24 +46,14 @@ def buildSpecimen(O, particles=1000, sigma3=125.0, rMean=1.0, sizeRatio=2.3, den
     """Deposits `particles` discs in a square box and compresses them isotropically to sigma3 (frictionless,
     dynamic gcd steps). Returns a Specimen at rest, friction still zero."""
     O.reset()
-    rMin = 2.0 * rMean / (1.0 + sizeRatio)
-    rMax = sizeRatio * rMin
-    meanR2 = (rMax ** 3 - rMin ** 3) / (3.0 * (rMax - rMin))
+    _, _, meanR2 = radiusRange(rMean, sizeRatio)
     width = math.sqrt(particles * math.pi * meanR2 / 0.8)
     mat = O.materials.append(yade.wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.0, density=density,
                                                    label="grains"))
     smooth = O.materials.append(yade.wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.0,
                                                       density=density, label="platens"))
-    thickness = 2.0 * rMean
-    ids = []
-    top = 0.0
-    for x, y, r in deposit(particles, rMin, rMax, width, seed):
-        b = utils.sphere((x, y, 0.0), r, material=mat)
-        b.state.blockedDOFs = "zXY"
-        b.state.mass, j = discMassInertia(r, density, thickness)
-        b.state.inertia = (j, j, j)
-        ids.append(O.bodies.append(b))
-        top = max(top, y + r)
+    ids = appendDiscs(O, particles, rMean, sizeRatio, width, density, mat, seed)
+    top = max(O.bodies[i].state.pos[1] + O.bodies[i].shape.radius for i in ids)
     base = O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=smooth))
     left = O.bodies.append(utils.wall(0.0, axis=0, sense=1, material=smooth))
     right = O.bodies.append(utils.wall(width, axis=0, sense=-1, material=smooth))

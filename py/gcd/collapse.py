@@ -22,6 +22,27 @@ def discMassInertia(radius, density, thickness):
     return m, 0.5 * m * radius ** 2
 
 
+def radiusRange(rMean, sizeRatio):
+    """(rMin, rMax, mean r^2) of diameters uniform in [d_min, d_max] with d_max/d_min = sizeRatio."""
+    rMin = 2.0 * rMean / (1.0 + sizeRatio)
+    rMax = sizeRatio * rMin
+    return rMin, rMax, (rMax ** 3 - rMin ** 3) / (3.0 * (rMax - rMin))
+
+
+def appendDiscs(O, particles, rMean, sizeRatio, width, density, material, seed):
+    """Deposits `particles` discs in [0, width] above y = 0 (gcd.deposit) as YADE spheres moving in the xy
+    plane with 2D disc mass and inertia (thickness 2 rMean). Returns their ids."""
+    rMin, rMax, _ = radiusRange(rMean, sizeRatio)
+    ids = []
+    for x, y, r in deposit(particles, rMin, rMax, width, seed):
+        b = utils.sphere((x, y, 0.0), r, material=material)
+        b.state.blockedDOFs = "zXY"
+        b.state.mass, inertia = discMassInertia(r, density, 2.0 * rMean)
+        b.state.inertia = (inertia, inertia, inertia)
+        ids.append(O.bodies.append(b))
+    return ids
+
+
 class Column:
     """Ids and geometry of a column built by buildColumn."""
 
@@ -43,23 +64,14 @@ def buildColumn(O, particles=1500, aspect=1.42, mu=0.5, rMean=1e-3, sizeRatio=2.
     aspect h0/L0 close to `aspect` in a fresh scene of Omega O, settled with gcd itself (frictionless, so
     that it packs densely, then at rest). Returns a Column."""
     O.reset()
-    rMin = 2.0 * rMean / (1.0 + sizeRatio)
-    rMax = sizeRatio * rMin
-    meanR2 = (rMax ** 3 - rMin ** 3) / (3.0 * (rMax - rMin))
+    _, _, meanR2 = radiusRange(rMean, sizeRatio)
     area = particles * math.pi * meanR2 / (1.0 - porosity)
     width = math.sqrt(area / aspect)
     grains = O.materials.append(yade.wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=math.atan(mu),
                                                       density=density, label="grains"))
     smooth = O.materials.append(yade.wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.0,
                                                       density=density, label="smooth"))
-    thickness = 2.0 * rMean
-    ids = []
-    for x, y, r in deposit(particles, rMin, rMax, width, seed):
-        b = utils.sphere((x, y, 0.0), r, material=grains)
-        b.state.blockedDOFs = "zXY"
-        b.state.mass, inertia = discMassInertia(r, density, thickness)
-        b.state.inertia = (inertia, inertia, inertia)
-        ids.append(O.bodies.append(b))
+    ids = appendDiscs(O, particles, rMean, sizeRatio, width, density, grains, seed)
     base = O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=grains))
     wall = O.bodies.append(utils.wall(0.0, axis=0, sense=1, material=smooth))
     gate = O.bodies.append(utils.wall(width, axis=0, sense=-1, material=smooth))
