@@ -17,11 +17,15 @@ foreach(src ${GCD_PY_SOURCES})
 endforeach()
 add_custom_target(gcd_python_sources ALL DEPENDS ${GCD_PY_COPIES})
 
-# Where this interpreter (the one yade-double runs) looks for site packages under the install prefix.
-execute_process(
-  COMMAND ${Python3_EXECUTABLE} -c
-          "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '${CMAKE_INSTALL_PREFIX}', 'base': '${CMAKE_INSTALL_PREFIX}'}))"
-  OUTPUT_VARIABLE GCD_DEFAULT_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+# Where this interpreter (the one yade-double runs) looks for site packages: its own platlib for the
+# default prefix (/usr/local/lib/python3.X/dist-packages on Debian), prefix/lib/python3.X/site-packages else.
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr/local")
+  set(GCD_SITE_QUERY "import sysconfig; print(sysconfig.get_path('platlib'))")
+else()
+  set(GCD_SITE_QUERY "import sysconfig; print(sysconfig.get_path('platlib', 'posix_prefix', vars={'base': '${CMAKE_INSTALL_PREFIX}', 'platbase': '${CMAKE_INSTALL_PREFIX}'}))")
+endif()
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "${GCD_SITE_QUERY}"
+                OUTPUT_VARIABLE GCD_DEFAULT_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(GCD_PYTHON_INSTALL_DIR ${GCD_DEFAULT_PYTHON_INSTALL_DIR} CACHE PATH "Where cmake --install puts the gcd package")
 install(TARGETS gcd_python LIBRARY DESTINATION ${GCD_PYTHON_INSTALL_DIR}/gcd)
 install(FILES ${GCD_PY_SOURCES} DESTINATION ${GCD_PYTHON_INSTALL_DIR}/gcd)
