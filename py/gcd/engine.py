@@ -31,6 +31,7 @@ SETTINGS = {
     "edges": "auto",               # every triangulation edge a potential contact: 'auto' (static only), 'always', 'never'
     "stepFraction": 0.99,          # fraction to the boundary per interior-point step
     "centralityCorrectors": 2,     # Gondzio correctors per iteration
+    "mirrorInteractions": False,   # mirror active contacts as YADE interactions (for utils.getStress & co.)
 }
 
 _LABEL = "gcdEngine"
@@ -49,7 +50,9 @@ class _Session:
 
     def __init__(self, key):
         self.key = key
-        self.stepper = _gcd.YadeStepper(json.loads(key))
+        settings = json.loads(key)
+        self.stepper = _gcd.YadeStepper(settings)
+        self.mirror = settings.get("mirrorInteractions", False)
         self.lastIter = None
 
 
@@ -77,6 +80,9 @@ def _run(label, key):
     O = yade.wrapper.Omega()
     s = _session(label, key, O.iter)
     try:
+        if s.mirror and not any(isinstance(e, wrapper.InteractionLoop) for e in O.engines):
+            raise ValueError("mirrorInteractions needs YADE's interaction dispatchers: add gcd.mirrorLoop() to "
+                             "O.engines, after the gcd engine")
         solved = s.stepper.step(O)
     except Exception:
         _rearm(O, label)
@@ -90,6 +96,37 @@ def _run(label, key):
             "(tolerance %g); no body was moved. gcd.info(%r) has the diagnostics."
             % (O.iter, d["status"], d["iterations"], d["residual"], json.loads(key)["tolerance"], label), d)
     s.lastIter = O.iter
+    if s.mirror:
+        _mirror(O, s.stepper.contacts())
+
+
+def mirrorLoop():
+    """A dead InteractionLoop with the sphere/wall geometry and FrictPhys functors: YADE needs its
+    dispatchers to create interactions, it never runs. Put it after the engine when mirrorInteractions is
+    on: O.engines = [gcd.ContactDynamicsEngine(mirrorInteractions=True), gcd.mirrorLoop()]."""
+    return wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom(), wrapper.Ig2_Wall_Sphere_ScGeom()],
+                                   [wrapper.Ip2_FrictMat_FrictMat_FrictPhys()],
+                                   [wrapper.Law2_ScGeom_FrictPhys_CundallStrack()], dead=True)
+
+
+def _mirror(O, cs):
+    """Replaces O.interactions by the active contacts of the step, with their forces: normalForce and
+    shearForce are the force on the second body (YADE's convention), id1 the first disc (or the wall)."""
+    O.interactions.clear()
+    for c in cs:
+        if c["state"] == "open":
+            continue
+        a, b = c["ids"]
+        nx, ny = c["normal"]
+        p, q = c["p"], c["q"]
+        if c["wall"]:  # force on the disc: p n - q t
+            i = yade.utils.createInteraction(b, a)
+            fn, ft = (p * nx, p * ny), (q * ny, -q * nx)
+        else:  # force on disc b: p n + q t
+            i = yade.utils.createInteraction(a, b)
+            fn, ft = (p * nx, p * ny), (-q * ny, q * nx)
+        i.phys.normalForce = (fn[0], fn[1], 0.0)
+        i.phys.shearForce = (ft[0], ft[1], 0.0)
 
 
 def wallForces(label=_LABEL):

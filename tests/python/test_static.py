@@ -72,3 +72,29 @@ def test_biaxial_specimen_isotropic_then_static_shear(O):
     assert spec.height(O) == pytest.approx(H0 * (1 - 0.02), rel=1e-9)
     # Shearing a frictional specimen mobilises a deviatoric stress: sigma1 > sigma3.
     assert max(ratios) > 0.1
+
+
+def test_mirrored_interactions_carry_the_contact_forces(O):
+    m = material(O, friction=0.3)
+    ids = [disc(O, (0.0, 1.0 + 2.0 * k), 1.0, m) for k in range(3)]
+    base = O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=m))
+    top = O.bodies.append(utils.wall(6.0, axis=1, sense=-1, material=m))
+    gcd.setPlatenForce(O, top, -10.0)
+    O.engines = [gcd.ContactDynamicsEngine(static=True, mirrorInteractions=True)]
+    O.dt = 1.0
+    before = snapshot(O)
+    with pytest.raises(RuntimeError, match="add gcd.mirrorLoop"):
+        O.step()
+    assert snapshot(O) == before and O.iter == 0
+    O.engines = [gcd.ContactDynamicsEngine(static=True, mirrorInteractions=True), gcd.mirrorLoop()]
+    O.step()
+    inters = list(O.interactions)
+    assert len(inters) == 4
+    for i in inters:
+        assert abs(i.phys.normalForce[1]) == pytest.approx(10.0, rel=1e-5)
+        assert i.phys.shearForce.norm() < 1e-6
+    # YADE's own post-processing now sees the contact network: a vertical stress, no horizontal one.
+    s = utils.getStress(volume=2.0 * 6.0)
+    assert abs(s[1, 1]) > 0 and abs(s[0, 0]) < 1e-6 * abs(s[1, 1])
+    O.step()
+    assert len(list(O.interactions)) == 4  # replaced, not accumulated
