@@ -60,6 +60,9 @@ class InteriorPointSolver {
   std::vector<int> diagPos_;      ///< (n) position of K(i,i) in kValues_
   std::vector<int> blockMapStart_;  ///< (blocks + 1) into blockMap_
   std::vector<int> blockMap_;     ///< per block, nd*(nd+1)/2 positions (local pairs a <= b, row-major)
+  std::vector<int> patternCount_; ///< (n + 1) entries per column before de-duplication, prefix sums
+  std::vector<int> patternRows_;  ///< rows of those entries, bucketed by column
+  std::vector<int> patternFill_;  ///< (n) fill pointers
 
   // Iteration workspace (sizes: n unknowns, m rows).
   Eigen::VectorXd kValues_;  ///< (nnz of K) values in pattern order
