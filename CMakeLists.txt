@@ -24,10 +24,11 @@ find_package(CGAL REQUIRED)
 # SuiteSparse 5.x on Debian ships no CMake config for CHOLMOD: find it by hand.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 add_library(gcd_cholmod INTERFACE)
 target_include_directories(gcd_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
-target_link_libraries(gcd_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+target_link_libraries(gcd_cholmod INTERFACE ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-Wall -Wextra -Wno-unused-parameter)

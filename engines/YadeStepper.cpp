@@ -57,6 +57,7 @@ YadeStepper::YadeStepper(const bp::dict& d) {
   s.gravity = Vec2(gx, gy);
   s.mode = get<bool>(d, "static", false) ? StepMode::Static : StepMode::Dynamic;
   s.staticRegularization = get<double>(d, "staticRegularization", s.staticRegularization);
+  s.dilation = get<double>(d, "dilation", s.dilation);
   s.mechanismBound = get<double>(d, "mechanismBound", s.mechanismBound);
   if (get<bool>(d, "frictionless", false))
     s.model = ContactModel::Frictionless;

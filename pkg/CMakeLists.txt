@@ -9,6 +9,7 @@ add_library(gcd_core STATIC
   solver/InteriorPointSolver.cpp
   solver/QpProblem.cpp
   solver/SolverSettings.cpp
+  solver/UmfpackSolver.cpp
   util/Packing.cpp
 )
 target_include_directories(gcd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

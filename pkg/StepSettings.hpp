@@ -28,6 +28,12 @@ struct StepSettings {
   ContactModel model = ContactModel::Rolling;
   /// Gravity [m/s^2]: adds mass * gravity to every disc's external force.
   Vec2 gravity{0.0, 0.0};
+  /// Dilation coefficient nu of non-associated sliding (paper 4, eq. 39): forces bounded by mu, flow
+  /// dilating by min(nu, mu). Negative (default): associated, nu = mu, the QP; (0, mu): the LCP, solved by
+  /// the same interior-point loop with an unsymmetric (UMFPACK) factorisation. nu = 0 is not accepted: in
+  /// this displacement form the two rows of a contact would coincide and leave slip free at a sticking
+  /// contact (the paper's force form needs its extra row p >= 0 there); use a small nu such as 0.01.
+  double dilation = -1.0;
   ContactSettings contacts;
   SolverSettings solver;
   /// Static limit only: a small inertia epsilon on every disc unknown (scaled units: the force scale per

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(gcd_core_tests
   pkg/ContactDynamicsTest.cpp
   pkg/PhysicsTest.cpp
+  pkg/NonAssociatedTest.cpp
   pkg/StaticTest.cpp
   pkg/contact/PotentialContactsTest.cpp
   pkg/scene/ValidationTest.cpp

@@ -181,49 +181,63 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
       if (std::find(as.wallUnknown.begin(), as.wallUnknown.end(), u) == as.wallUnknown.end())
         pb.H[u] += s.staticRegularization;
 
-  // Constraints: eq. (33) as the two rows BN +- mu BT (one row, eq. 13, when mu = 0).
+  // Constraints: eq. (33) as the two rows BN +- mu BT (one row, eq. 13, when mu = 0). Non-associated
+  // sliding (paper 4, eqs. 39, 45-46): the forces stay in the mu-cone (force rows BN +- mu BT) while the
+  // flow dilates by nu < mu (constraint rows BN +- nu BT, and their right-hand sides).
   as.mu.resize(contacts.size());
   as.block.assign(contacts.size(), -1);
+  bool lcp = false;
+  for (const PotentialContact& pc : contacts) {
+    const double mu = contactFriction(scene, pc, s.model);
+    lcp = lcp || (s.dilation >= 0 && mu > 0 && s.dilation < mu);
+  }
   int dofs[6];
-  double rows[12];
+  double force[12], flow[12];
   double rhs[2];
   for (size_t c = 0; c < contacts.size(); ++c) {
     const PotentialContact& pc = contacts[c];
     const double mu = contactFriction(scene, pc, s.model);
+    const double nu = lcp ? std::min(s.dilation, mu) : mu;
     as.mu[c] = mu;
     const ContactJacobian J = contactJacobian(scene, pc, as);
     const int nrows = mu > 0 ? 2 : 1;
-    double g[2] = {pc.gap - J.cN - mu * J.cT, pc.gap - J.cN + mu * J.cT};
+    double g[2] = {pc.gap - J.cN - nu * J.cT, pc.gap - J.cN + nu * J.cT};
     int nfree = 0;
     for (int k = 0; k < J.ndofs; ++k) {
-      const double aPlus = J.BN[k] + mu * J.BT[k];
-      const double aMinus = J.BN[k] - mu * J.BT[k];
+      const double fPlus = J.BN[k] + mu * J.BT[k], fMinus = J.BN[k] - mu * J.BT[k];
+      const double gPlus = J.BN[k] + nu * J.BT[k], gMinus = J.BN[k] - nu * J.BT[k];
       const bool wallDof = pc.wall >= 0 && k == 3;
       const int disc = k < 3 ? pc.i : pc.j;
       const int u = wallDof ? as.wallUnknown[pc.wall] : as.unknown[disc][k % 3];
       if (u < 0) {
         const double presc = as.prescribed[disc][k % 3];
-        g[0] -= aPlus * presc;
-        g[1] -= aMinus * presc;
+        g[0] -= gPlus * presc;
+        g[1] -= gMinus * presc;
         continue;
       }
-      if (aPlus == 0.0 && (nrows == 1 || aMinus == 0.0)) continue;
+      if (fPlus == 0.0 && gPlus == 0.0 && (nrows == 1 || (fMinus == 0.0 && gMinus == 0.0))) continue;
       const double sc = as.dofScale[u] / L;
       dofs[nfree] = u;
-      rows[nfree] = aPlus * sc;
-      rows[6 + nfree] = aMinus * sc;
+      force[nfree] = fPlus * sc;
+      force[6 + nfree] = fMinus * sc;
+      flow[nfree] = gPlus * sc;
+      flow[6 + nfree] = gMinus * sc;
       ++nfree;
     }
     if (nfree == 0) continue;
     // Row-major nrows x nfree.
-    double local[12];
+    double localForce[12], localFlow[12];
     for (int k = 0; k < nfree; ++k) {
-      local[k] = rows[k];
-      if (nrows == 2) local[nfree + k] = rows[6 + k];
+      localForce[k] = force[k];
+      localFlow[k] = flow[k];
+      if (nrows == 2) {
+        localForce[nfree + k] = force[6 + k];
+        localFlow[nfree + k] = flow[6 + k];
+      }
     }
     rhs[0] = g[0] / L;
     rhs[1] = g[1] / L;
-    as.block[c] = pb.addBlock(ConeKind::Orthant, dofs, nfree, local, rhs, nrows);
+    as.block[c] = pb.addBlock(ConeKind::Orthant, dofs, nfree, localForce, rhs, nrows, lcp ? localFlow : nullptr);
   }
 }
 

@@ -38,7 +38,7 @@ class CholmodSolver final : public LinearSolver {
   CholmodSolver(const CholmodSolver&) = delete;
   CholmodSolver& operator=(const CholmodSolver&) = delete;
 
-  void analyse(const SymmetricPattern& p) override {
+  void analyse(const SparsePattern& p) override {
     freeWorkspace();
     n_ = p.n;
     std::memset(&matrix_, 0, sizeof(matrix_));

@@ -3,31 +3,39 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 namespace gcd {
 namespace {
 
 class DenseSolver final : public LinearSolver {
  public:
-  void analyse(const SymmetricPattern& p) override {
+  void analyse(const SparsePattern& p) override {
     pattern_ = &p;
     matrix_.setZero(p.n, p.n);
   }
   bool factor(const double* values) override {
-    const SymmetricPattern& p = *pattern_;
+    const SparsePattern& p = *pattern_;
     matrix_.setZero();
     for (int j = 0; j < p.n; ++j)
       for (int k = p.colPtr[j]; k < p.colPtr[j + 1]; ++k) {
         matrix_(p.rowIdx[k], j) = values[k];
-        matrix_(j, p.rowIdx[k]) = values[k];
+        if (p.upper) matrix_(j, p.rowIdx[k]) = values[k];
       }
+    if (!p.upper) {
+      lu_.compute(matrix_);
+      return lu_.rcond() > 1e-300;
+    }
     llt_.compute(matrix_);
     return llt_.info() == Eigen::Success;
   }
   void solve(const double* b, double* x) override {
     const int n = pattern_->n;
     Eigen::VectorXd rhs = Eigen::Map<const Eigen::VectorXd>(b, n);
-    Eigen::Map<Eigen::VectorXd>(x, n) = llt_.solve(rhs);
+    if (pattern_->upper)
+      Eigen::Map<Eigen::VectorXd>(x, n) = llt_.solve(rhs);
+    else
+      Eigen::Map<Eigen::VectorXd>(x, n) = lu_.solve(rhs);
   }
   long factorNnz() const override {
     const long n = pattern_ ? pattern_->n : 0;
@@ -35,9 +43,10 @@ class DenseSolver final : public LinearSolver {
   }
 
  private:
-  const SymmetricPattern* pattern_ = nullptr;
+  const SparsePattern* pattern_ = nullptr;
   Eigen::MatrixXd matrix_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 
 }  // namespace

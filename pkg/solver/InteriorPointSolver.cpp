@@ -37,16 +37,21 @@ double infNorm(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Inf
 
 InteriorPointSolver::InteriorPointSolver(const SolverSettings& settings) : settings_(settings) {
   validate(settings_);
-  linear_ = settings_.dense ? makeDenseSolver() : makeCholmodSolver();
+  symmetric_ = settings_.dense ? makeDenseSolver() : makeCholmodSolver();
+  linear_ = symmetric_.get();
 }
 
 void InteriorPointSolver::preparePattern(const QpProblem& pb, SolveInfo& info) {
-  if (pb.n == keyN_ && pb.dofStart == keyDofStart_ && pb.dofs == keyDofs_) {
+  // Non-associated sliding (G != F) makes K unsymmetric: its whole pattern, factorised by LU.
+  const bool full = !pb.associated();
+  if (pb.n == keyN_ && full == !pattern_.upper && pb.dofStart == keyDofStart_ && pb.dofs == keyDofs_) {
     info.symbolicReused = true;
     return;
   }
   const auto t0 = Clock::now();
   const int n = pb.n;
+  if (full && !lu_) lu_ = settings_.dense ? makeDenseSolver() : makeUmfpackSolver();
+  LinearSolver* solver = full ? lu_.get() : symmetric_.get();
   // Upper-triangle entries bucketed by column (a counting pass, then a small sort per column): about 4x
   // faster than sorting all (row, column) keys at 1,500 discs, and this runs whenever contacts change.
   std::vector<int>& count = patternCount_;
@@ -56,7 +61,10 @@ void InteriorPointSolver::preparePattern(const QpProblem& pb, SolveInfo& info) {
     const int* d = &pb.dofs[pb.dofStart[b]];
     const int nd = pb.dofStart[b + 1] - pb.dofStart[b];
     for (int a = 0; a < nd; ++a)
-      for (int c = a + 1; c < nd; ++c) ++count[std::max(d[a], d[c]) + 1];
+      for (int c = a + 1; c < nd; ++c) {
+        ++count[std::max(d[a], d[c]) + 1];
+        if (full) ++count[std::min(d[a], d[c]) + 1];
+      }
   }
   for (int j = 0; j < n; ++j) count[j + 1] += count[j];
   std::vector<int>& rows = patternRows_;
@@ -68,9 +76,13 @@ void InteriorPointSolver::preparePattern(const QpProblem& pb, SolveInfo& info) {
     const int* d = &pb.dofs[pb.dofStart[b]];
     const int nd = pb.dofStart[b + 1] - pb.dofStart[b];
     for (int a = 0; a < nd; ++a)
-      for (int c = a + 1; c < nd; ++c) rows[fill[std::max(d[a], d[c])]++] = std::min(d[a], d[c]);
+      for (int c = a + 1; c < nd; ++c) {
+        rows[fill[std::max(d[a], d[c])]++] = std::min(d[a], d[c]);
+        if (full) rows[fill[std::min(d[a], d[c])]++] = std::max(d[a], d[c]);
+      }
   }
   pattern_.n = n;
+  pattern_.upper = !full;
   pattern_.colPtr.assign(static_cast<size_t>(n) + 1, 0);
   pattern_.rowIdx.clear();
   pattern_.rowIdx.reserve(rows.size());
@@ -80,25 +92,27 @@ void InteriorPointSolver::preparePattern(const QpProblem& pb, SolveInfo& info) {
     pattern_.rowIdx.insert(pattern_.rowIdx.end(), first, std::unique(first, last));
     pattern_.colPtr[j + 1] = static_cast<int>(pattern_.rowIdx.size());
   }
-  const auto position = [this](int r, int c) {
-    const int row = std::min(r, c), col = std::max(r, c);
+  // Position of K(r, c): upper triangle only when symmetric.
+  const auto position = [this, full](int r, int c) {
+    const int row = full ? r : std::min(r, c), col = full ? c : std::max(r, c);
     const auto first = pattern_.rowIdx.begin() + pattern_.colPtr[col];
     const auto last = pattern_.rowIdx.begin() + pattern_.colPtr[col + 1];
     return static_cast<int>(std::lower_bound(first, last, row) - pattern_.rowIdx.begin());
   };
   diagPos_.resize(n);
-  for (int i = 0; i < n; ++i) diagPos_[i] = pattern_.colPtr[i + 1] - 1;  // diagonal is last in its column
+  for (int i = 0; i < n; ++i) diagPos_[i] = position(i, i);
   blockMapStart_.assign(1, 0);
   blockMap_.clear();
   for (int b = 0; b < pb.blocks(); ++b) {
     const int* d = &pb.dofs[pb.dofStart[b]];
     const int nd = pb.dofStart[b + 1] - pb.dofStart[b];
     for (int a = 0; a < nd; ++a)
-      for (int c = a; c < nd; ++c) blockMap_.push_back(position(d[a], d[c]));
+      for (int c = full ? 0 : a; c < nd; ++c) blockMap_.push_back(position(d[a], d[c]));
     blockMapStart_.push_back(static_cast<int>(blockMap_.size()));
   }
   kValues_.setZero(pattern_.nnz());
-  linear_->analyse(pattern_);
+  solver->analyse(pattern_);
+  linear_ = solver;
   keyN_ = n;
   keyDofStart_ = pb.dofStart;
   keyDofs_ = pb.dofs;
@@ -112,12 +126,15 @@ void InteriorPointSolver::assembleK(const QpProblem& pb) {
     const int nd = pb.dofStart[b + 1] - pb.dofStart[b];
     const int r0 = pb.rowStart[b], r1 = pb.rowStart[b + 1];
     const double* a = &pb.values[pb.valueStart[b]];
+    const double* g = pb.associated() ? a : &pb.gvalues[pb.valueStart[b]];
     const int* map = &blockMap_[blockMapStart_[b]];
-    // Orthant rows: K_b = sum_r D~_r a_r a_r' (the second-order cone's W^{-2} block goes here).
+    // Orthant rows: K_b = sum_r D~_r f_r g_r' (f = g in the QP: its upper triangle; the second-order
+    // cone's W^{-2} block goes here).
+    const bool full = !pb.associated();
     for (int i = 0; i < nd; ++i)
-      for (int j = i; j < nd; ++j) {
+      for (int j = full ? 0 : i; j < nd; ++j) {
         double v = 0.0;
-        for (int r = r0; r < r1; ++r) v += Dreg_[r] * a[(r - r0) * nd + i] * a[(r - r0) * nd + j];
+        for (int r = r0; r < r1; ++r) v += Dreg_[r] * a[(r - r0) * nd + i] * g[(r - r0) * nd + j];
         kValues_[*map++] += v;
       }
   }

@@ -50,13 +50,15 @@ class InteriorPointSolver {
   double maxStep() const;
 
   SolverSettings settings_;
-  std::unique_ptr<LinearSolver> linear_;
+  std::unique_ptr<LinearSolver> symmetric_;  ///< Cholesky of the QP's K (CHOLMOD, or dense)
+  std::unique_ptr<LinearSolver> lu_;         ///< LU of the LCP's unsymmetric K (UMFPACK, or dense), on demand
+  LinearSolver* linear_ = nullptr;           ///< the one of the analysed pattern
 
   // Pattern of K and where each block's local upper-triangle entries land in kValues_.
   std::vector<int> keyDofStart_;  ///< dofStart of the analysed pattern (to detect a change)
   std::vector<int> keyDofs_;      ///< dofs of the analysed pattern
   int keyN_ = -1;
-  SymmetricPattern pattern_;
+  SparsePattern pattern_;
   std::vector<int> diagPos_;      ///< (n) position of K(i,i) in kValues_
   std::vector<int> blockMapStart_;  ///< (blocks + 1) into blockMap_
   std::vector<int> blockMap_;     ///< per block, nd*(nd+1)/2 positions (local pairs a <= b, row-major)

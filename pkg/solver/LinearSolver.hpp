@@ -7,9 +7,11 @@
 
 namespace gcd {
 
-/// Pattern of a symmetric matrix: its upper triangle (row <= column) in compressed columns, rows sorted.
-struct SymmetricPattern {
+/// Pattern of a square sparse matrix in compressed columns, rows sorted: the upper triangle (row <= column)
+/// of a symmetric matrix, or the whole pattern of an unsymmetric one.
+struct SparsePattern {
   int n = 0;
+  bool upper = true;        ///< upper triangle of a symmetric matrix (Cholesky); false: whole matrix (LU)
   std::vector<int> colPtr;  ///< (n + 1)
   std::vector<int> rowIdx;  ///< (nnz)
   long nnz() const { return static_cast<long>(rowIdx.size()); }
@@ -19,9 +21,9 @@ class LinearSolver {
  public:
   virtual ~LinearSolver() = default;
   /// Symbolic analysis (fill-reducing ordering) of `pattern`; the pattern must stay alive while used.
-  virtual void analyse(const SymmetricPattern& pattern) = 0;
-  /// Numeric Cholesky factorisation of the matrix with the analysed pattern and `values` (nnz, in pattern
-  /// order). Returns false when the matrix is not numerically positive definite.
+  virtual void analyse(const SparsePattern& pattern) = 0;
+  /// Numeric factorisation of the matrix with the analysed pattern and `values` (nnz, in pattern order).
+  /// Returns false when the matrix is not numerically positive definite (Cholesky) or singular (LU).
   virtual bool factor(const double* values) = 0;
   /// x = K^{-1} b, with the last factorisation; b and x have size n and may alias.
   virtual void solve(const double* b, double* x) = 0;
@@ -31,6 +33,8 @@ class LinearSolver {
 
 /// Supernodal/simplicial sparse Cholesky from SuiteSparse CHOLMOD (AMD/METIS ordering, chosen by CHOLMOD).
 std::unique_ptr<LinearSolver> makeCholmodSolver();
+/// Sparse LU from SuiteSparse UMFPACK, for the unsymmetric systems of non-associated sliding (whole pattern).
+std::unique_ptr<LinearSolver> makeUmfpackSolver();
 /// Dense Cholesky (Eigen LLT): the reference path for tests.
 std::unique_ptr<LinearSolver> makeDenseSolver();
 

@@ -12,14 +12,16 @@ void QpProblem::reset(int unknowns) {
   valueStart.assign(1, 0);
   dofs.clear();
   values.clear();
+  gvalues.clear();
   cone.clear();
 }
 
 int QpProblem::addBlock(ConeKind kind, const int* blockDofs, int ndofs, const double* a, const double* rhs,
-                        int nrows) {
+                        int nrows, const double* flow) {
   const int m0 = rows();
   dofs.insert(dofs.end(), blockDofs, blockDofs + ndofs);
   values.insert(values.end(), a, a + static_cast<long>(nrows) * ndofs);
+  if (flow != nullptr) gvalues.insert(gvalues.end(), flow, flow + static_cast<long>(nrows) * ndofs);
   rowStart.push_back(m0 + nrows);
   dofStart.push_back(static_cast<int>(dofs.size()));
   valueStart.push_back(static_cast<int>(values.size()));
@@ -35,10 +37,11 @@ double QpProblem::objective(const Eigen::VectorXd& y) const {
 
 void QpProblem::multiply(const Eigen::VectorXd& y, Eigen::VectorXd& out) const {
   out.resize(rows());
+  const std::vector<double>& rowsG = associated() ? values : gvalues;
   for (int b = 0; b < blocks(); ++b) {
     const int nd = dofStart[b + 1] - dofStart[b];
     const int* d = &dofs[dofStart[b]];
-    const double* a = &values[valueStart[b]];
+    const double* a = &rowsG[valueStart[b]];
     for (int r = rowStart[b]; r < rowStart[b + 1]; ++r, a += nd) {
       double sum = 0.0;
       for (int k = 0; k < nd; ++k) sum += a[k] * y[d[k]];

@@ -36,6 +36,11 @@ struct QpProblem {
   std::vector<int> valueStart{0};   ///< (blocks + 1)
   std::vector<double> values;       ///< (sum of rows_b * dofs_b)
   std::vector<ConeKind> cone;       ///< (blocks)
+  /// Optional, same layout as `values`: the constraint (flow) rows G when they differ from the force rows
+  /// F = `values` — non-associated sliding, the LCP of paper 4.1 (eqs. 45-46): equilibrium
+  /// H y - f + F' lambda = 0, constraints G y <= g. Empty: G = F, the QP.
+  std::vector<double> gvalues;
+  bool associated() const { return gvalues.empty(); }
 
   int rows() const { return rowStart.back(); }
   int blocks() const { return static_cast<int>(cone.size()); }
@@ -43,14 +48,16 @@ struct QpProblem {
   /// Starts an empty problem with n unknowns (H, f zero; no rows).
   void reset(int unknowns);
   /// Appends a block: `ndofs` unknowns `blockDofs`, `nrows` rows of the row-major matrix `a` and the
-  /// right-hand sides `rhs`. Returns the block index.
-  int addBlock(ConeKind kind, const int* blockDofs, int ndofs, const double* a, const double* rhs, int nrows);
+  /// right-hand sides `rhs`; `flow` (optional) its constraint rows when they differ (see gvalues). Returns
+  /// the block index. Either every block has constraint rows or none.
+  int addBlock(ConeKind kind, const int* blockDofs, int ndofs, const double* a, const double* rhs, int nrows,
+               const double* flow = nullptr);
 
   /// y' H y / 2 - f' y
   double objective(const Eigen::VectorXd& y) const;
-  /// out = A y (size m)
+  /// out = G y, the constraint rows (size m; G = F in the QP)
   void multiply(const Eigen::VectorXd& y, Eigen::VectorXd& out) const;
-  /// out += A' x (size n)
+  /// out += F' x, the force rows (size n)
   void multiplyTransposeAdd(const Eigen::VectorXd& x, Eigen::VectorXd& out) const;
 };
 

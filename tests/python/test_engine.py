@@ -214,3 +214,17 @@ def test_loadTmp_does_not_reuse_stale_state(O):
     assert O.iter == 3
     O.run(4, True)
     assert snapshot(O) == first
+
+
+def test_dilation_selects_non_associated_sliding(O):
+    # Quasi-static sliding (paper 3.2) through YADE: the first increment lifts by nu du, not mu du.
+    m = material(O, friction=math.atan(0.4))
+    a = disc(O, (0.0, 1.0), 1.0, m, vel=(0.01, 0, 0))
+    O.bodies[a].state.blockedDOFs = "xzXYZ"  # x prescribed, rotation locked
+    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=m))
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), static=True, dilation=0.01, tolerance=1e-10)]
+    O.dt = 1.0
+    O.step()
+    assert O.bodies[a].state.pos[1] - 1.0 == pytest.approx(0.01 * 0.01, abs=1e-7)
+    with pytest.raises(ValueError, match="dilation = 0"):
+        gcd.ContactDynamicsEngine(dilation=0.0)
