@@ -1,7 +1,7 @@
 """Granular column collapse with gcd: the paper's section 5.1 (Figs. 6-8).
 
     yade-double -n -x examples/column_collapse.py --out DIR [--particles 1500] [--aspect 1.42] [--mu 0.5]
-                                                            [--steps 100] [--tbar 4.0]
+                                                            [--steps 100] [--tbar 4.0] [--dilation NU]
 
 About 1,500 discs (d_max/d_min = 2.3, porosity ~0.18) against a smooth wall (the symmetry plane) on a base with
 the grains' friction mu; the gate is removed at t = 0 and the column collapses under gravity, in `steps` equal
@@ -41,6 +41,7 @@ def parseArgs(argv):
     p.add_argument("--tbar", type=float, default=4.0, help="final t / sqrt(h0/g)")
     p.add_argument("--theta", type=float, default=1.0)
     p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--dilation", type=float, default=-1.0, help="nu < mu: non-associated sliding (LCP)")
     return p.parse_args(argv)
 
 
@@ -83,7 +84,7 @@ def main(argv):
 
     O.bodies.erase(column.gate)
     column.gate = None
-    engine = gcd.ContactDynamicsEngine(gravity=(0, -g, 0), theta=args.theta)
+    engine = gcd.ContactDynamicsEngine(gravity=(0, -g, 0), theta=args.theta, dilation=args.dilation)
     O.engines = [engine]
     O.dt = dt
     xmax = L0 * (1.0 + 3.5 * args.aspect) + 4 * column.rMean
@@ -107,8 +108,14 @@ def main(argv):
             failed += 1
             print("step %d failed (%s): two half steps instead" % (step, str(e).splitlines()[0][:120]), flush=True)
             O.dt = dt / 2
-            O.step()
-            O.step()
+            try:
+                O.step()
+                O.step()
+            except RuntimeError:
+                print("step %d failed again in half steps: stopping at t/sqrt(h0/g) = %.2f"
+                      % (step, O.time / tscale), flush=True)
+                O.dt = dt
+                break
             O.dt = dt
         d = engine.info()
         iterations.append(d["iterations"])
