@@ -261,6 +261,7 @@ bp::dict YadeStepper::info() const {
   d["factorNnz"] = s.factorNnz;
   d["potentialContacts"] = last_.potentialContacts;
   d["activeContacts"] = last_.activeContacts;
+  d["looseDiscs"] = last_.looseDiscs;
   d["contactSeconds"] = last_.contactSeconds;
   d["assemblySeconds"] = last_.assemblySeconds;
   d["stepSeconds"] = last_.stepSeconds;

@@ -92,7 +92,7 @@ def main(argv):
     vtk = export.VTKExporter(os.path.join(args.out, "particles"))
     shots = sorted(set([0] + [round(k * args.steps / 4) for k in range(1, 5)]))
     iterations, failed, maxPen = [], 0, 0.0
-    ioSeconds, stepSeconds = [], []
+    ioSeconds, stepSeconds, loose = [], [], []
     wall = time.time()
     for step in range(args.steps + 1):
         if step in shots:
@@ -121,6 +121,7 @@ def main(argv):
         iterations.append(d["iterations"])
         ioSeconds.append(d["readSeconds"] + d["writeSeconds"])
         stepSeconds.append(d["stepSeconds"])
+        loose.append(d["looseDiscs"] / float(len(column.discs)))
         maxPen = max(maxPen, d["maxOverlap"])
         print("step %3d/%d  t/sqrt(h0/g) = %.2f  %s in %2d iterations, residual %.1e, %4d/%4d contacts active, "
               "%.3f s" % (step + 1, args.steps, O.time / tscale, d["status"], d["iterations"], d["residual"],
@@ -155,6 +156,9 @@ def main(argv):
         "initial_porosity": porosity0,
         "solve_seconds_mean": sum(stepSeconds) / max(1, len(stepSeconds)),
         "yade_io_seconds_mean": sum(ioSeconds) / max(1, len(ioSeconds)),
+        "dilation": args.dilation,
+        "loose_fraction_mean": sum(loose) / max(1, len(loose)),
+        "loose_fraction_final": loose[-1] if loose else None,
     }
     with open(os.path.join(args.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2)

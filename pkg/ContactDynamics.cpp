@@ -125,6 +125,15 @@ StepResult ContactDynamics::step(const Scene& scene) {
   }
 
   if (solved) {
+    std::vector<char> touched(scene.discs.size(), 0);
+    for (const ContactResult& c : result.contacts)
+      if (c.state != ContactState::Open) {
+        touched[c.indexA] = 1;
+        if (!c.wall) touched[c.indexB] = 1;
+      }
+    result.looseDiscs = static_cast<int>(std::count(touched.begin(), touched.end(), 0));
+  }
+  if (solved) {
     // New state, eq. (4): v = (dx/dt - (1 - theta) v0) / theta for unknown DOFs (static: v = dx/dt);
     // blocked DOFs keep their velocity; rotations locked by the model end with zero spin.
     const int nd = static_cast<int>(scene.discs.size());

@@ -50,6 +50,8 @@ struct StepResult {
   std::vector<ContactResult> contacts;  ///< all potential contacts (forces zero unless solved)
   int potentialContacts = 0;
   int activeContacts = 0;               ///< contacts carrying a force
+  int looseDiscs = 0;                   ///< discs with no active contact (a direct measure of the
+                                        ///< associated rule's dilation, paper 5.1)
   long nonEdgePairs = 0;                ///< potential pairs that are not triangulation edges
   double contactSeconds = 0.0;          ///< potential-contact detection
   double assemblySeconds = 0.0;         ///< building the QP

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -173,8 +174,16 @@ TEST(ContactDynamics, DiagnosticsAreFilled) {
   EXPECT_EQ(r.potentialContacts, static_cast<int>(r.contacts.size()));
   EXPECT_LE(r.solve.iterations, 30);
   int counted = 0;
-  for (const ContactResult& c : r.contacts) counted += c.state != ContactState::Open;
+  std::vector<int> touched(scene.discs.size(), 0);
+  for (const ContactResult& c : r.contacts) {
+    counted += c.state != ContactState::Open;
+    if (c.state == ContactState::Open) continue;
+    touched[c.indexA] = 1;
+    if (!c.wall) touched[c.indexB] = 1;
+  }
   EXPECT_EQ(counted, r.activeContacts);
+  EXPECT_EQ(r.looseDiscs, static_cast<int>(std::count(touched.begin(), touched.end(), 0)));
+  EXPECT_LT(r.looseDiscs, static_cast<int>(scene.discs.size()) / 2);
 }
 
 }  // namespace
