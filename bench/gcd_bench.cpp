@@ -3,7 +3,8 @@
 //
 //   gcd-bench                 1,500 and 26,000 discs
 //   gcd-bench --particles N   one size
-//   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S
+//   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
+//            --dilation NU (non-associated sliding: the LCP with UMFPACK)
 #include "ContactDynamics.hpp"
 #include "util/Packing.hpp"
 
@@ -22,6 +23,7 @@ struct Options {
   gcd::TriangulationKind triangulation = gcd::TriangulationKind::Regular;
   int steps = 1;
   unsigned long seed = 7;
+  double dilation = -1.0;
 };
 
 Options parse(int argc, char** argv) {
@@ -44,8 +46,11 @@ Options parse(int argc, char** argv) {
       o.steps = std::max(1, std::atoi(value().c_str()));
     } else if (arg == "--seed") {
       o.seed = std::strtoul(value().c_str(), nullptr, 10);
+    } else if (arg == "--dilation") {
+      o.dilation = std::atof(value().c_str());
     } else {
-      std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K]\n");
+      std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
+                           "[--seed S] [--dilation NU]\n");
       std::exit(2);
     }
   }
@@ -81,6 +86,7 @@ int main(int argc, char** argv) {
     settings.dt = 0.04 * std::sqrt(h / g);
     settings.theta = 1.0;
     settings.contacts.triangulation = opt.triangulation;
+    settings.dilation = opt.dilation;
     gcd::ContactDynamics dynamics(settings);
     gcd::StepResult r;
     for (int k = 0; k < opt.steps; ++k) {
@@ -95,13 +101,14 @@ int main(int argc, char** argv) {
         "\"assembly_seconds\": %.6f, \"status\": \"%s\", \"contact_seconds\": %.6f, \"analyse_seconds\": %.6f, "
         "\"all_factorizations_seconds\": %.6f, \"solve_seconds\": %.6f, \"factor_nnz\": %ld, "
         "\"step_over_factorization\": %.2f, \"residual\": %.3e, \"non_edge_pairs\": %ld, "
-        "\"triangulation\": \"%s\", \"porosity\": %.4f, \"packing_seconds\": %.3f, \"dt\": %.6g}\n",
+        "\"triangulation\": \"%s\", \"porosity\": %.4f, \"packing_seconds\": %.3f, \"dt\": %.6g, "
+        "\"dilation\": %g}\n",
         n, r.activeContacts, r.potentialContacts, r.solve.iterations, r.stepSeconds, r.solve.factorizations,
         perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds, r.solve.analyseSeconds,
         r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
         perFactor > 0 ? r.stepSeconds / perFactor : 0.0, r.solve.residual, r.nonEdgePairs,
         opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay",
-        gcd::porosity(scene.discs, spec.width, 0.8 * h), prepSeconds, settings.dt);
+        gcd::porosity(scene.discs, spec.width, 0.8 * h), prepSeconds, settings.dt, settings.dilation);
     std::fflush(stdout);
   }
   return 0;
