@@ -63,44 +63,64 @@ struct KktReport {
   std::string worst;          ///< where the equilibrium residual is largest
 };
 
+/// Generalised contact force B'lambda on every disc DOF (x, y, phi) from the reported p and q: the term
+/// the contacts add to the equilibrium H dx - fbar + B'lambda = 0 (eqs. 29-30).
+inline std::vector<std::array<double, 3>> contactForces(const Scene& scene, const StepResult& r) {
+  std::vector<std::array<double, 3>> out(scene.discs.size(), {0.0, 0.0, 0.0});
+  for (const ContactResult& c : r.contacts) {
+    const Vec2 t(-c.normal.y(), c.normal.x());
+    if (c.wall) {
+      for (int k = 0; k < 2; ++k) out[c.indexA][k] += -c.p * c.normal[k] + c.q * t[k];
+      out[c.indexA][2] += -c.q * scene.discs[c.indexA].radius;
+    } else {
+      for (int k = 0; k < 2; ++k) {
+        out[c.indexA][k] += c.p * c.normal[k] + c.q * t[k];
+        out[c.indexB][k] -= c.p * c.normal[k] + c.q * t[k];
+      }
+      out[c.indexA][2] += c.q * scene.discs[c.indexA].radius;
+      out[c.indexB][2] += c.q * scene.discs[c.indexB].radius;
+    }
+  }
+  return out;
+}
+
+/// Per DOF of disc i: displacement dx over the step, inertia h (M-bar, J-bar; in the static limit the
+/// regularising epsilon, scaled F per mean radius, which is part of the problem) and load fbar (eqs. 5, 27).
+struct DofTerms {
+  double dx[3], h[3], fbar[3];
+};
+
+inline DofTerms dofTerms(const Scene& scene, const StepSettings& s, const StepResult& r, int i) {
+  DofTerms t{};
+  const Disc& d = scene.discs[i];
+  const DiscState& o = r.discs[i];
+  const bool dynamic = s.mode == StepMode::Dynamic;
+  const double hf = 1.0 / (s.theta * s.dt * s.dt);
+  const Vec2 fext = d.force + d.mass * s.gravity;
+  const double dx[3] = {o.pos.x() - d.pos.x(), o.pos.y() - d.pos.y(), o.angle - d.angle};
+  for (int k = 0; k < 3; ++k) {
+    t.dx[k] = dx[k];
+    t.h[k] = dynamic ? (k < 2 ? d.mass : d.inertia) * hf
+                     : s.staticRegularization * r.forceScale / (k < 2 ? r.lengthScale : 1.0 / r.lengthScale);
+    const double v0 = k < 2 ? d.vel[k] : d.angVel;
+    t.fbar[k] = (k < 2 ? fext[k] : d.torque) + (dynamic ? t.h[k] * v0 * s.dt : 0.0);
+  }
+  return t;
+}
+
 /// Checks eqs. (29)-(32) for a solved dynamic or static step.
 inline KktReport checkKkt(const Scene& scene, const StepSettings& s, const StepResult& r) {
   KktReport rep;
   const int n = static_cast<int>(scene.discs.size());
-  std::vector<std::array<double, 3>> residual(n, {0.0, 0.0, 0.0});
   const bool dynamic = s.mode == StepMode::Dynamic;
   const double hf = dynamic ? 1.0 / (s.theta * s.dt * s.dt) : 0.0;
+  std::vector<std::array<double, 3>> residual = contactForces(scene, r);
   for (int i = 0; i < n; ++i) {
-    const Disc& d = scene.discs[i];
-    const Vec2 fext = d.force + d.mass * s.gravity;
-    const DiscState& o = r.discs[i];
-    const double dx[3] = {o.pos.x() - d.pos.x(), o.pos.y() - d.pos.y(), o.angle - d.angle};
-    for (int k = 0; k < 3; ++k) {
-      // The static limit's regularising inertia epsilon (scaled: F per mean radius) is part of the problem.
-      const double h = dynamic ? (k < 2 ? d.mass : d.inertia) * hf
-                               : s.staticRegularization * r.forceScale / (k < 2 ? r.lengthScale : 1.0 / r.lengthScale);
-      const double v0 = k < 2 ? d.vel[k] : d.angVel;
-      const double f = (k < 2 ? fext[k] : d.torque) + h * v0 * (dynamic ? s.dt : 0.0);
-      residual[i][k] = h * dx[k] - f;
-    }
+    const DofTerms t = dofTerms(scene, s, r, i);
+    for (int k = 0; k < 3; ++k) residual[i][k] += t.h[k] * t.dx[k] - t.fbar[k];
   }
   const double L = r.lengthScale, F = r.forceScale;
   for (const ContactResult& c : r.contacts) {
-    const Vec2 t(-c.normal.y(), c.normal.x());
-    const Disc& a = scene.discs[c.indexA];
-    if (c.wall) {
-      residual[c.indexA][0] += -c.p * c.normal.x() + c.q * t.x();
-      residual[c.indexA][1] += -c.p * c.normal.y() + c.q * t.y();
-      residual[c.indexA][2] += -c.q * a.radius;
-    } else {
-      const Disc& b = scene.discs[c.indexB];
-      for (int k = 0; k < 2; ++k) {
-        residual[c.indexA][k] += c.p * c.normal[k] + c.q * t[k];
-        residual[c.indexB][k] -= c.p * c.normal[k] + c.q * t[k];
-      }
-      residual[c.indexA][2] += c.q * a.radius;
-      residual[c.indexB][2] += c.q * b.radius;
-    }
     const double viol = c.closing + c.mu * std::abs(c.slip) - c.gap;
     rep.penetration = std::max(rep.penetration, viol / L);
     rep.cone = std::max({rep.cone, (std::abs(c.q) - c.mu * c.p) / F, -c.p / F});
@@ -142,38 +162,16 @@ inline KktReport checkKkt(const Scene& scene, const StepSettings& s, const StepR
 /// motion is zero (fixed walls, no blocked DOFs).
 inline std::pair<double, double> primalDualObjectives(const Scene& scene, const StepSettings& s,
                                                       const StepResult& r) {
-  const double hf = 1.0 / (s.theta * s.dt * s.dt);
-  const int n = static_cast<int>(scene.discs.size());
-  std::vector<std::array<double, 3>> contact(n, {0.0, 0.0, 0.0});  // generalised contact force B'p
+  const std::vector<std::array<double, 3>> contact = contactForces(scene, r);
   double gp = 0.0;
-  for (const ContactResult& c : r.contacts) {
-    const Vec2 t(-c.normal.y(), c.normal.x());
-    gp += c.gap * c.p;
-    if (c.wall) {
-      for (int k = 0; k < 2; ++k) contact[c.indexA][k] += -c.p * c.normal[k] + c.q * t[k];
-      contact[c.indexA][2] += -c.q * scene.discs[c.indexA].radius;
-    } else {
-      for (int k = 0; k < 2; ++k) {
-        contact[c.indexA][k] += c.p * c.normal[k] + c.q * t[k];
-        contact[c.indexB][k] -= c.p * c.normal[k] + c.q * t[k];
-      }
-      contact[c.indexA][2] += c.q * scene.discs[c.indexA].radius;
-      contact[c.indexB][2] += c.q * scene.discs[c.indexB].radius;
-    }
-  }
+  for (const ContactResult& c : r.contacts) gp += c.gap * c.p;
   double primal = 0.0, dual = -gp;
-  for (int i = 0; i < n; ++i) {
-    const Disc& d = scene.discs[i];
-    const Vec2 fext = d.force + d.mass * s.gravity;
-    const DiscState& o = r.discs[i];
-    const double dx[3] = {o.pos.x() - d.pos.x(), o.pos.y() - d.pos.y(), o.angle - d.angle};
+  for (int i = 0; i < static_cast<int>(scene.discs.size()); ++i) {
+    const DofTerms t = dofTerms(scene, s, r, i);
     for (int k = 0; k < 3; ++k) {
-      const double h = (k < 2 ? d.mass : d.inertia) * hf;
-      const double v0 = k < 2 ? d.vel[k] : d.angVel;
-      const double fbar = (k < 2 ? fext[k] : d.torque) + h * v0 * s.dt;
-      primal += 0.5 * h * dx[k] * dx[k] - fbar * dx[k];
-      const double rk = fbar - contact[i][k];  // dynamic force r (eq. 34)
-      dual -= 0.5 * rk * rk / h;
+      primal += 0.5 * t.h[k] * t.dx[k] * t.dx[k] - t.fbar[k] * t.dx[k];
+      const double rk = t.fbar[k] - contact[i][k];  // dynamic force r (eq. 34)
+      dual -= 0.5 * rk * rk / t.h[k];
     }
   }
   return {primal, dual};
