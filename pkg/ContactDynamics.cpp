@@ -132,8 +132,7 @@ StepResult ContactDynamics::step(const Scene& scene) {
         if (!c.wall) touched[c.indexB] = 1;
       }
     result.looseDiscs = static_cast<int>(std::count(touched.begin(), touched.end(), 0));
-  }
-  if (solved) {
+
     // New state, eq. (4): v = (dx/dt - (1 - theta) v0) / theta for unknown DOFs (static: v = dx/dt);
     // blocked DOFs keep their velocity; rotations locked by the model end with zero spin.
     const int nd = static_cast<int>(scene.discs.size());

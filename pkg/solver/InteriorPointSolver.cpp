@@ -225,8 +225,6 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   dy_.setZero(n);
   ds_.setZero(m);
   dl_.setZero(m);
-  dsAff_.setZero(m);
-  dlAff_.setZero(m);
   r1_.setZero(n);
   atl_.setZero(n);
   e1_.setZero(n);
@@ -364,10 +362,8 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
       const double muAff = (s + alphaAff * ds_).dot(l + alphaAff * dl_) / m;
       const double sigma = std::pow(std::max(muAff, 0.0) / mu, 3);
       lastSigma_ = sigma;
-      dsAff_ = ds_;
-      dlAff_ = dl_;
-      // Corrector (eq. 54): second-order term and centring.
-      rc_ = s.cwiseProduct(l) + dsAff_.cwiseProduct(dlAff_);
+      // Corrector (eq. 54): second-order term of the affine direction (still in ds_, dl_) and centring.
+      rc_ = s.cwiseProduct(l) + ds_.cwiseProduct(dl_);
       rc_.array() -= sigma * mu;
     } else {
       rc_ = s.cwiseProduct(l);

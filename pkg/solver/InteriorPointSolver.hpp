@@ -85,8 +85,6 @@ class InteriorPointSolver {
   Eigen::VectorXd dy_;       ///< (n) direction
   Eigen::VectorXd ds_;       ///< (m) direction
   Eigen::VectorXd dl_;       ///< (m) direction
-  Eigen::VectorXd dsAff_;    ///< (m) affine direction, kept for Mehrotra's second-order term
-  Eigen::VectorXd dlAff_;    ///< (m)
   // Current iterate, referenced from the caller's QpSolution during solve().
   Eigen::VectorXd bestY_;    ///< (n) iterate with the lowest residual
   Eigen::VectorXd bestS_;    ///< (m)
