@@ -71,14 +71,28 @@ StepResult ContactDynamics::step(const Scene& scene) {
   const Eigen::VectorXd& y = solution_.y;
   const Eigen::VectorXd& lambda = solution_.lambda;
 
-  // Contacts: p = lambda+ + lambda-, q = mu (lambda+ - lambda-) (FORMULATION.md), kinematics of eq. (33).
+  // Contacts (scaled): displacement form p = lambda+ + lambda-, q = mu (lambda+ - lambda-) (FORMULATION.md);
+  // force form p, q = sigma. Kinematics of eq. (33).
+  const auto scaledForce = [&](size_t c, double& p, double& q) {
+    const int b = as.block[c];
+    if (as.forceForm) {
+      const int k0 = problem_.kinStart[b];
+      p = solution_.sigma[k0];
+      q = problem_.kinStart[b + 1] - k0 == 2 ? solution_.sigma[k0 + 1] : 0.0;
+      return;
+    }
+    const int r = problem_.rowStart[b];
+    const bool two = problem_.rowStart[b + 1] - r == 2;
+    p = lambda[r] + (two ? lambda[r + 1] : 0.0);
+    q = two ? as.mu[c] * (lambda[r] - lambda[r + 1]) : 0.0;
+  };
   double pMax = 0.0;
   for (size_t c = 0; c < contacts_.size(); ++c) {
     const int b = as.block[c];
     if (b < 0) continue;
-    const int r = problem_.rowStart[b];
-    const int nrows = problem_.rowStart[b + 1] - r;
-    pMax = std::max(pMax, lambda[r] + (nrows == 2 ? lambda[r + 1] : 0.0));
+    double p, q;
+    scaledForce(c, p, q);
+    pMax = std::max(pMax, p);
   }
   const double activeBelow = 100.0 * s.solver.tolerance * std::max(1.0, pMax);  // scaled
   result.contacts.resize(contacts_.size());
@@ -97,12 +111,10 @@ StepResult ContactDynamics::step(const Scene& scene) {
     out.mu = as.mu[c];
     const int b = as.block[c];
     if (!solved || b < 0) continue;
-    const int r = problem_.rowStart[b];
-    const int nrows = problem_.rowStart[b + 1] - r;
-    const double lp = lambda[r], lm = nrows == 2 ? lambda[r + 1] : 0.0;
-    const double pScaled = lp + lm;
+    double pScaled, qScaled;
+    scaledForce(c, pScaled, qScaled);
     out.p = as.forceScale * pScaled;
-    out.q = nrows == 2 ? as.forceScale * out.mu * (lp - lm) : 0.0;
+    out.q = as.forceScale * qScaled;
     const ContactJacobian J = contactJacobian(scene, pc, as);
     const std::array<double, 6> d = contactDisplacements(pc, as, y);
     out.closing = J.cN;
@@ -119,7 +131,8 @@ StepResult ContactDynamics::step(const Scene& scene) {
       out.state = ContactState::Open;
     } else {
       ++result.activeContacts;
-      const bool inside = nrows == 2 && std::min(lp, lm) > 1e-4 * pScaled;
+      // strictly inside the cone: mu p - |q| > 2e-4 mu p (lambda+- > 1e-4 p in the displacement form)
+      const bool inside = out.mu > 0 && out.mu * pScaled - std::abs(qScaled) > 2e-4 * out.mu * pScaled;
       out.state = inside ? ContactState::Sticking : ContactState::Sliding;
     }
   }

@@ -29,10 +29,9 @@ struct StepSettings {
   /// Gravity [m/s^2]: adds mass * gravity to every disc's external force.
   Vec2 gravity{0.0, 0.0};
   /// Dilation coefficient nu of non-associated sliding (paper 4, eq. 39): forces bounded by mu, flow
-  /// dilating by min(nu, mu). Negative (default): associated, nu = mu, the QP; (0, mu): the LCP, solved by
-  /// the same interior-point loop with an unsymmetric (UMFPACK) factorisation. nu = 0 is not accepted: in
-  /// this displacement form the two rows of a contact would coincide and leave slip free at a sticking
-  /// contact (the paper's force form needs its extra row p >= 0 there); use a small nu such as 0.01.
+  /// dilating by min(nu, mu). Negative (default): associated, nu = mu, the QP. [0, mu): the LCP in the force
+  /// form (QpProblem.hpp), solved by the same interior-point loop with an unsymmetric (UMFPACK)
+  /// factorisation; nu = 0 is the classical frictional contact problem (Coulomb friction, no dilation).
   double dilation = -1.0;
   ContactSettings contacts;
   SolverSettings solver;

@@ -85,7 +85,7 @@ ReachInput stepReach(const Scene& scene, const StepSettings& s) {
 }
 
 void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<PotentialContact>& contacts,
-                  StepAssembly& as, QpProblem& pb) {
+                  StepAssembly& as, QpProblem& pb, AssemblyForm form) {
   const int nd = static_cast<int>(scene.discs.size());
   const bool dynamic = s.mode == StepMode::Dynamic;
   const double hFactor = dynamic ? 1.0 / (s.theta * s.dt * s.dt) : 0.0;  // M-bar = M / (theta dt^2), eq. (5)
@@ -181,63 +181,75 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
       if (std::find(as.wallUnknown.begin(), as.wallUnknown.end(), u) == as.wallUnknown.end())
         pb.H[u] += s.staticRegularization;
 
-  // Constraints: eq. (33) as the two rows BN +- mu BT (one row, eq. 13, when mu = 0). Non-associated
-  // sliding (paper 4, eqs. 39, 45-46): the forces stay in the mu-cone (force rows BN +- mu BT) while the
-  // flow dilates by nu < mu (constraint rows BN +- nu BT, and their right-hand sides).
+  // Constraints: eq. (33) as the two rows BN +- mu BT (one row, eq. 13, when mu = 0): the QP in the
+  // displacement form. Non-associated sliding (paper 4, eqs. 39-46) is assembled in the force form of
+  // QpProblem.hpp instead: per contact the forces (p, q), the kinematic rows (BN, BT) and the rows
+  //     q - mu p <= 0, -q - mu p <= 0 (flow (-nu, +-1): the normal gap opens by nu |slip|), -p <= 0,
+  // the last one closing the problem at nu = 0 (paper 4.1) and harmless above (|q| <= mu p implies it).
   as.mu.resize(contacts.size());
   as.block.assign(contacts.size(), -1);
-  bool lcp = false;
+  bool lcp = form == AssemblyForm::Force;
   for (const PotentialContact& pc : contacts) {
     const double mu = contactFriction(scene, pc, s.model);
     lcp = lcp || (s.dilation >= 0 && mu > 0 && s.dilation < mu);
   }
+  as.forceForm = lcp;
   int dofs[6];
-  double force[12], flow[12];
-  double rhs[2];
+  double bn[6], bt[6];
   for (size_t c = 0; c < contacts.size(); ++c) {
     const PotentialContact& pc = contacts[c];
     const double mu = contactFriction(scene, pc, s.model);
-    const double nu = lcp ? std::min(s.dilation, mu) : mu;
+    const double nu = lcp && s.dilation >= 0 ? std::min(s.dilation, mu) : mu;
     as.mu[c] = mu;
     const ContactJacobian J = contactJacobian(scene, pc, as);
-    const int nrows = mu > 0 ? 2 : 1;
-    double g[2] = {pc.gap - J.cN - nu * J.cT, pc.gap - J.cN + nu * J.cT};
+    const bool friction = mu > 0;
+    double cN = J.cN, cT = J.cT;  // closing and slip of the prescribed motion
     int nfree = 0;
     for (int k = 0; k < J.ndofs; ++k) {
-      const double fPlus = J.BN[k] + mu * J.BT[k], fMinus = J.BN[k] - mu * J.BT[k];
-      const double gPlus = J.BN[k] + nu * J.BT[k], gMinus = J.BN[k] - nu * J.BT[k];
       const bool wallDof = pc.wall >= 0 && k == 3;
       const int disc = k < 3 ? pc.i : pc.j;
       const int u = wallDof ? as.wallUnknown[pc.wall] : as.unknown[disc][k % 3];
       if (u < 0) {
         const double presc = as.prescribed[disc][k % 3];
-        g[0] -= gPlus * presc;
-        g[1] -= gMinus * presc;
+        cN += J.BN[k] * presc;
+        cT += J.BT[k] * presc;
         continue;
       }
-      if (fPlus == 0.0 && gPlus == 0.0 && (nrows == 1 || (fMinus == 0.0 && gMinus == 0.0))) continue;
+      if (J.BN[k] == 0.0 && (!friction || J.BT[k] == 0.0)) continue;
       const double sc = as.dofScale[u] / L;
       dofs[nfree] = u;
-      force[nfree] = fPlus * sc;
-      force[6 + nfree] = fMinus * sc;
-      flow[nfree] = gPlus * sc;
-      flow[6 + nfree] = gMinus * sc;
+      bn[nfree] = J.BN[k] * sc;
+      bt[nfree] = friction ? J.BT[k] * sc : 0.0;
       ++nfree;
     }
     if (nfree == 0) continue;
-    // Row-major nrows x nfree.
-    double localForce[12], localFlow[12];
-    for (int k = 0; k < nfree; ++k) {
-      localForce[k] = force[k];
-      localFlow[k] = flow[k];
-      if (nrows == 2) {
-        localForce[nfree + k] = force[6 + k];
-        localFlow[nfree + k] = flow[6 + k];
+    if (lcp) {
+      double rowsB[12];
+      for (int k = 0; k < nfree; ++k) {
+        rowsB[k] = bn[k];
+        rowsB[nfree + k] = bt[k];
       }
+      // kinematics: (closing - gap, slip) = B y - c
+      const double offsets[2] = {(pc.gap - cN) / L, -cT / L};
+      if (friction) {
+        const double phi[6] = {-mu, -mu, -1.0, 1.0, -1.0, 0.0};  // k x r row-major: N row, then T row
+        const double psi[6] = {-nu, -nu, -1.0, 1.0, -1.0, 0.0};
+        as.block[c] = pb.addForceBlock(dofs, nfree, rowsB, offsets, 2, phi, psi, 3);
+      } else {
+        const double one[1] = {-1.0};
+        as.block[c] = pb.addForceBlock(dofs, nfree, rowsB, offsets, 1, one, one, 1);
+      }
+      continue;
     }
-    rhs[0] = g[0] / L;
-    rhs[1] = g[1] / L;
-    as.block[c] = pb.addBlock(ConeKind::Orthant, dofs, nfree, localForce, rhs, nrows, lcp ? localFlow : nullptr);
+    // Row-major nrows x nfree: BN + mu BT, BN - mu BT.
+    const int nrows = friction ? 2 : 1;
+    double rows[12];
+    for (int k = 0; k < nfree; ++k) {
+      rows[k] = bn[k] + mu * bt[k];
+      if (friction) rows[nfree + k] = bn[k] - mu * bt[k];
+    }
+    const double rhs[2] = {(pc.gap - cN - mu * cT) / L, (pc.gap - cN + mu * cT) / L};
+    as.block[c] = pb.addBlock(ConeKind::Orthant, dofs, nfree, rows, rhs, nrows);
   }
 }
 

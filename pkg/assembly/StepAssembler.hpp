@@ -35,6 +35,7 @@ struct StepAssembly {
   std::vector<double> mu;                         ///< (contacts) friction coefficient used
   std::vector<int> block;                         ///< (contacts) block of the QP, -1 if the contact has no
                                                   ///< free DOF (between prescribed bodies: not enforced)
+  bool forceForm = false;                         ///< non-associated sliding: the LCP in the force form
 };
 
 /// Contact kinematics of eq. (33): closing du_N = BN . d + cN and slip du_T = BT . d + cT over the local
@@ -52,9 +53,14 @@ ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, c
 /// mu = tan(min(phi_a, phi_b)) (YADE's FrictMat rule), 0 for ContactModel::Frictionless.
 double contactFriction(const Scene& scene, const PotentialContact& c, ContactModel model);
 
-/// Builds the scaled QP: one block per contact with a free DOF, in the order of `contacts`.
+enum class AssemblyForm {
+  Auto,   ///< the displacement-form QP, or the force-form LCP when some contact has nu < mu
+  Force,  ///< the force form even when nu = mu everywhere (the associated QP through the LCP path)
+};
+
+/// Builds the scaled program: one block per contact with a free DOF, in the order of `contacts`.
 void assembleStep(const Scene& scene, const StepSettings& settings, const std::vector<PotentialContact>& contacts,
-                  StepAssembly& assembly, QpProblem& problem);
+                  StepAssembly& assembly, QpProblem& problem, AssemblyForm form = AssemblyForm::Auto);
 
 /// Physical displacement (dx, dy, dphi) of disc i for the scaled solution y.
 std::array<double, 3> discDisplacement(const StepAssembly& assembly, int i, const Eigen::VectorXd& y);

@@ -59,9 +59,8 @@ void validateSettings(const StepSettings& s) {
     fail(who, "contacts.absoluteReach", s.contacts.absoluteReach, "[0, inf)");
   if (!(s.contacts.minGap >= 0 && std::isfinite(s.contacts.minGap)))
     fail(who, "contacts.minGap", s.contacts.minGap, "[0, inf)");
-  if (!(std::isfinite(s.dilation) && (s.dilation < 0 || s.dilation > 0)))
-    fail(who, "dilation", s.dilation,
-         "(0, inf), or negative for associated sliding (nu = 0 is not supported: use a small nu, e.g. 0.01)");
+  if (!std::isfinite(s.dilation))
+    fail(who, "dilation", s.dilation, "[0, inf) for non-associated sliding, or negative for associated sliding");
   if (!(s.staticRegularization >= 0 && s.staticRegularization <= 1e-2))
     fail(who, "staticRegularization", s.staticRegularization, "[0, 1e-2]");
   if (!(s.mechanismBound > 0)) fail(who, "mechanismBound", s.mechanismBound, "(0, inf)");

@@ -42,8 +42,8 @@ InteriorPointSolver::InteriorPointSolver(const SolverSettings& settings) : setti
 }
 
 void InteriorPointSolver::preparePattern(const QpProblem& pb, SolveInfo& info) {
-  // Non-associated sliding (G != F) makes K unsymmetric: its whole pattern, factorised by LU.
-  const bool full = !pb.associated();
+  // The force form (non-associated sliding) makes K unsymmetric: its whole pattern, factorised by LU.
+  const bool full = pb.forceForm();
   if (pb.n == keyN_ && full == !pattern_.upper && pb.dofStart == keyDofStart_ && pb.dofs == keyDofs_) {
     info.symbolicReused = true;
     return;
@@ -119,22 +119,87 @@ void InteriorPointSolver::preparePattern(const QpProblem& pb, SolveInfo& info) {
   info.analyseSeconds = secondsSince(t0);
 }
 
+// W_b = Psi_b diag(d) Phi_b' and X_b = (W_b + rho I)^{-1} of every force-form block (k_b <= 2 in 2D).
+void InteriorPointSolver::assembleForceBlocks(const QpProblem& pb, const Eigen::VectorXd& d) {
+  const double rho = settings_.dualRegularization;
+  wStart_.assign(1, 0);
+  for (int b = 0; b < pb.blocks(); ++b) {
+    const int k = pb.kinStart[b + 1] - pb.kinStart[b];
+    wStart_.push_back(wStart_.back() + k * k);
+  }
+  wValues_.resize(wStart_.back());
+  xValues_.resize(wStart_.back());
+  for (int b = 0; b < pb.blocks(); ++b) {
+    const int k = pb.kinStart[b + 1] - pb.kinStart[b], r0 = pb.rowStart[b], nr = pb.rowStart[b + 1] - r0;
+    const double* ph = &pb.phi[pb.flowValueStart[b]];
+    const double* ps = &pb.psi[pb.flowValueStart[b]];
+    double* w = &wValues_[wStart_[b]];
+    double* x = &xValues_[wStart_[b]];
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < k; ++j) {
+        double v = 0.0;
+        for (int r = 0; r < nr; ++r) v += d[r0 + r] * ps[i * nr + r] * ph[j * nr + r];
+        w[i * k + j] = v;
+      }
+    if (k == 1) {
+      x[0] = 1.0 / (w[0] + rho);
+    } else if (k == 2) {
+      // det(Psi D Phi' + rho I) by Cauchy-Binet, sum_{r<t} d_r d_t det[psi_r psi_t] det[phi_r phi_t]
+      // + rho sum_r d_r psi_r'phi_r + rho^2: a sliding contact's W is rank-one dominated (d_r ~ 1e15 on
+      // one row), and a e - b c would cancel to noise.
+      double det = rho * rho;
+      for (int r = 0; r < nr; ++r) {
+        det += rho * d[r0 + r] * (ps[r] * ph[r] + ps[nr + r] * ph[nr + r]);
+        for (int t = r + 1; t < nr; ++t)
+          det += d[r0 + r] * d[r0 + t] * (ps[r] * ps[nr + t] - ps[t] * ps[nr + r]) *
+                 (ph[r] * ph[nr + t] - ph[t] * ph[nr + r]);
+      }
+      const double a = w[0] + rho, bb = w[1], c = w[2], e = w[3] + rho;
+      x[0] = e / det;
+      x[1] = -bb / det;
+      x[2] = -c / det;
+      x[3] = a / det;
+    } else {
+      throw std::logic_error("InteriorPointSolver: force-form blocks have one or two force components");
+    }
+  }
+}
+
 void InteriorPointSolver::assembleK(const QpProblem& pb) {
   kValues_.setZero();
   for (int i = 0; i < pb.n; ++i) kValues_[diagPos_[i]] = pb.H[i];
-  for (int b = 0; b < pb.blocks(); ++b) {
+  for (int b = 0; pb.forceForm() && b < pb.blocks(); ++b) {
+    // K_b = B_b' X_b B_b (whole block: X_b is unsymmetric when Psi != Phi).
+    const int nd = pb.dofStart[b + 1] - pb.dofStart[b];
+    const int k = pb.kinStart[b + 1] - pb.kinStart[b];
+    const double* B = &pb.kin[pb.kinValueStart[b]];
+    const double* x = &xValues_[wStart_[b]];
+    double xb[2 * 6];
+    for (int a = 0; a < k; ++a)
+      for (int j = 0; j < nd; ++j) {
+        double v = 0.0;
+        for (int c = 0; c < k; ++c) v += x[a * k + c] * B[c * nd + j];
+        xb[a * nd + j] = v;
+      }
+    const int* map = &blockMap_[blockMapStart_[b]];
+    for (int i = 0; i < nd; ++i)
+      for (int j = 0; j < nd; ++j) {
+        double v = 0.0;
+        for (int a = 0; a < k; ++a) v += B[a * nd + i] * xb[a * nd + j];
+        kValues_[*map++] += v;
+      }
+  }
+  for (int b = 0; !pb.forceForm() && b < pb.blocks(); ++b) {
     const int nd = pb.dofStart[b + 1] - pb.dofStart[b];
     const int r0 = pb.rowStart[b], r1 = pb.rowStart[b + 1];
     const double* a = &pb.values[pb.valueStart[b]];
-    const double* g = pb.associated() ? a : &pb.gvalues[pb.valueStart[b]];
     const int* map = &blockMap_[blockMapStart_[b]];
-    // Orthant rows: K_b = sum_r D~_r f_r g_r' (f = g in the QP: its upper triangle; the second-order
-    // cone's W^{-2} block goes here).
-    const bool full = !pb.associated();
+    // Orthant rows: K_b = sum_r D~_r a_r a_r', its upper triangle (the second-order cone's W^{-2} block
+    // goes here).
     for (int i = 0; i < nd; ++i)
-      for (int j = full ? 0 : i; j < nd; ++j) {
+      for (int j = i; j < nd; ++j) {
         double v = 0.0;
-        for (int r = r0; r < r1; ++r) v += Dreg_[r] * a[(r - r0) * nd + i] * g[(r - r0) * nd + j];
+        for (int r = r0; r < r1; ++r) v += Dreg_[r] * a[(r - r0) * nd + i] * a[(r - r0) * nd + j];
         kValues_[*map++] += v;
       }
   }
@@ -184,6 +249,67 @@ void InteriorPointSolver::newtonDirection(const QpProblem& pb) {
   }
   pb.multiply(dy_, ay_);
   ds_ = -rp_ - ay_;
+}
+
+// Force form: the regularised system [H B'; B -(W + rho I)] (dy, dsig) = (r1, r2) reduced to
+// K~ dy = r1 + B' X r2, dsig = X (B dy - r2), X = (W + rho I)^{-1} block by block.
+void InteriorPointSolver::solveReducedForce(const QpProblem& pb, const Eigen::VectorXd& r1,
+                                            const Eigen::VectorXd& r2, Eigen::VectorXd& dy,
+                                            Eigen::VectorXd& dsig) {
+  const auto applyX = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+    for (int b = 0; b < pb.blocks(); ++b) {
+      const int k0 = pb.kinStart[b], k = pb.kinStart[b + 1] - k0;
+      const double* x = &xValues_[wStart_[b]];
+      for (int i = 0; i < k; ++i) {
+        double sum = 0.0;
+        for (int j = 0; j < k; ++j) sum += x[i * k + j] * v[k0 + j];
+        out[k0 + i] = sum;
+      }
+    }
+  };
+  applyX(r2, kw_);
+  rhs_ = r1;
+  pb.kinematicsTransposeAdd(kw_, rhs_);
+  linear_->solve(rhs_.data(), dy.data());
+  ++solves_;
+  pb.kinematics(dy, kby_);
+  kby_ -= r2;
+  applyX(kby_, dsig);
+}
+
+// Force-form Newton direction (eqs. 49, 55-57) for the complementarity right-hand side rc_:
+//   H dy + B' dsig = -rd,  B dy - Psi dkappa = -rk,  Phi' dsig + dz = -rF,  kappa dz + z dkappa = -rc.
+// dz and dkappa are eliminated per row: dkappa = (-rc + kappa rF + kappa Phi' dsig) / z, leaving
+//   [H B'; B -W] (dy, dsig) = (-rd, -rk + Psi (kappa rF - rc) / z),   W = Psi diag(kappa / z) Phi',
+// solved with the regularised factorisation and refined against the unregularised W, as in the
+// displacement form. Here s_ holds z, l_ holds kappa and rp_ holds rF.
+void InteriorPointSolver::newtonDirectionForce(const QpProblem& pb) {
+  const Eigen::VectorXd& s = *s_;
+  const Eigen::VectorXd& l = *l_;
+  mv_ = (l.cwiseProduct(rp_) - rc_).cwiseQuotient(s);
+  r1_ = -rd_;
+  kr2_ = -rk_;
+  pb.flowAdd(mv_, kr2_);
+  solveReducedForce(pb, r1_, kr2_, dy_, dsig_);
+  for (int it = 0; it < kRefinementSteps; ++it) {
+    e1_ = r1_ - pb.H.cwiseProduct(dy_);
+    pb.kinematicsTransposeAdd(-dsig_, e1_);
+    pb.kinematics(dy_, kby_);
+    ke2_ = kr2_ - kby_;
+    for (int b = 0; b < pb.blocks(); ++b) {  // + W dsig
+      const int k0 = pb.kinStart[b], k = pb.kinStart[b + 1] - k0;
+      const double* w = &wValues_[wStart_[b]];
+      for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j) ke2_[k0 + i] += w[i * k + j] * dsig_[k0 + j];
+    }
+    if (std::max(infNorm(e1_) / dualScale_, infNorm(ke2_)) <= refinementTarget_) break;
+    solveReducedForce(pb, e1_, ke2_, cy_, csig_);
+    dy_ += cy_;
+    dsig_ += csig_;
+  }
+  pb.forceRows(dsig_, ds_);
+  ds_ = -rp_ - ds_;
+  dl_ = -(rc_ + l.cwiseProduct(ds_)).cwiseQuotient(s);
 }
 
 double InteriorPointSolver::maxStep() const {
@@ -239,6 +365,23 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   keepDs_.setZero(m);
   keepDl_.setZero(m);
   keepRc_.setZero(m);
+  const bool force = pb.forceForm();
+  const int k = pb.forces();
+  sol.sigma.setZero(k);
+  sig_ = &sol.sigma;
+  Eigen::VectorXd& sig = sol.sigma;
+  dForce_.setOnes(m);
+  rk_.setZero(k);
+  bsig_.setZero(n);
+  kr2_.setZero(k);
+  ke2_.setZero(k);
+  kw_.setZero(k);
+  kby_.setZero(k);
+  dsig_.setZero(k);
+  csig_.setZero(k);
+  keepDsig_.setZero(k);
+  bestSig_.setZero(k);
+  mv_.setZero(m);
 
   const auto factorTimed = [&]() {
     const auto tf = Clock::now();
@@ -259,6 +402,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
       y = bestY_;
       s = bestS_;
       l = bestL_;
+      sig = bestSig_;
       info.residual = best;
       info.primalResidual = bestPrimal;
       info.dualResidual = bestDual;
@@ -274,11 +418,18 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
 
   // Initial point (CVXOPT's coneqp): the least-squares point of (H + A'A) y = f + A'g, s = g - A y,
   // lambda = -s, then Mehrotra's shifts into the interior, which keep the two scales of s and lambda.
+  // Force form: [H B'; B -Psi Phi'] (y, sigma) = (f, c), z = -Phi' sigma, kappa = -z (the same point for
+  // Psi = Phi, in the other variables).
+  if (force) assembleForceBlocks(pb, dForce_);
   assembleK(pb);
   if (!factorTimed()) return finish(SolverStatus::NumericalError);
-  rhs_ = pb.f;
-  pb.multiplyTransposeAdd(pb.g, rhs_);
-  linear_->solve(rhs_.data(), y.data());
+  if (force) {
+    solveReducedForce(pb, pb.f, pb.c, y, sig);
+  } else {
+    rhs_ = pb.f;
+    pb.multiplyTransposeAdd(pb.g, rhs_);
+    linear_->solve(rhs_.data(), y.data());
+  }
   if (m == 0) {
     // No constraint: y = H^{-1} f, refined against the unregularised H.
     for (int k = 0; k < kRefinementSteps; ++k) {
@@ -293,9 +444,14 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
     return finish(info.residual <= settings_.tolerance ? SolverStatus::Solved
                                                        : SolverStatus::InfeasibleOrUnbounded);
   }
-  pb.multiply(y, ay_);
-  s = pb.g - ay_;
-  l = -s;
+  if (force) {
+    pb.forceRows(sig, l);
+    s = -l;
+  } else {
+    pb.multiply(y, ay_);
+    s = pb.g - ay_;
+    l = -s;
+  }
   {
     const double shiftS = std::max(-1.5 * s.minCoeff(), 0.0);
     const double shiftL = std::max(-1.5 * l.minCoeff(), 0.0);
@@ -315,21 +471,31 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   // force scale); floored so that a problem with no load at all is judged absolutely.
   const double loadRef = std::max(infNorm(pb.f), kLoadFloor);
   for (int it = 0;; ++it) {
-    // Residuals and termination (eq. 52), on the scaled problem.
-    pb.multiply(y, ay_);
-    rp_ = ay_ + s - pb.g;
+    // Residuals and termination (eq. 52), on the scaled problem. Force form: rd = H y - f + B' sigma,
+    // rk = B y - c - Psi kappa (kinematic, the primal residual) and rF = Phi' sigma + z (in rp_, a force).
     atl_.setZero();
-    pb.multiplyTransposeAdd(l, atl_);
+    if (force) {
+      pb.kinematicsTransposeAdd(sig, atl_);
+      pb.kinematics(y, rk_);
+      rk_ -= pb.c;
+      pb.flowAdd(-l, rk_);
+      pb.forceRows(sig, rp_);
+      rp_ += s;
+    } else {
+      pb.multiply(y, ay_);
+      rp_ = ay_ + s - pb.g;
+      pb.multiplyTransposeAdd(l, atl_);
+    }
     rd_ = pb.H.cwiseProduct(y) - pb.f + atl_;
     const double mu = s.dot(l) / m;
     // Complementarity relative to the force level (mean multiplier plus the load reference): once contact
     // forces dominate it is the force-weighted mean gap of the contacts, in mean radii, and s' lambda (the
     // duality gap between the displacement problem (33) and the force problem (34) at a feasible point)
     // relative to the work of all forces over one mean radius.
-    const double relativeGap = mu / (l.sum() / m + loadRef);
-    info.primalResidual = infNorm(rp_);
+    const double relativeGap = mu / ((force ? s : l).sum() / m + loadRef);
     dualScale_ = std::max(loadRef, infNorm(atl_));
-    info.dualResidual = infNorm(rd_) / dualScale_;
+    info.primalResidual = infNorm(force ? rk_ : rp_);
+    info.dualResidual = std::max(infNorm(rd_), force ? infNorm(rp_) : 0.0) / dualScale_;
     info.complementarity = relativeGap;
     info.residual = std::max({info.primalResidual, info.dualResidual, info.complementarity});
     info.residualHistory.push_back(info.residual);
@@ -344,20 +510,26 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
       bestY_ = y;
       bestS_ = s;
       bestL_ = l;
+      bestSig_ = sig;
     }
-    if (infNorm(y) > settings_.divergenceBound || infNorm(l) > settings_.divergenceBound)
+    if (infNorm(y) > settings_.divergenceBound || infNorm(force ? s : l) > settings_.divergenceBound)
       return finish(SolverStatus::InfeasibleOrUnbounded);
     if (it == settings_.maxIterations) return finish(SolverStatus::MaxIterations);
 
     // The reduced solve must not add more than a small fraction of the dual tolerance to rd.
     refinementTarget_ = 0.1 * std::min(settings_.tolerance, info.residual);
-    Dreg_ = (s.cwiseQuotient(l).array() + settings_.dualRegularization).inverse().matrix();
+    if (force) {
+      dForce_ = l.cwiseQuotient(s);
+      assembleForceBlocks(pb, dForce_);
+    } else {
+      Dreg_ = (s.cwiseQuotient(l).array() + settings_.dualRegularization).inverse().matrix();
+    }
     assembleK(pb);
     if (!factorTimed()) return finish(SolverStatus::NumericalError);
 
     if (settings_.predictorCorrector) {
       rc_ = s.cwiseProduct(l);  // affine predictor: beta = 0
-      newtonDirection(pb);
+      force ? newtonDirectionForce(pb) : newtonDirection(pb);
       const double alphaAff = std::min(1.0, maxStep());
       const double muAff = (s + alphaAff * ds_).dot(l + alphaAff * dl_) / m;
       const double sigma = std::pow(std::max(muAff, 0.0) / mu, 3);
@@ -369,7 +541,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
       rc_ = s.cwiseProduct(l);
       rc_.array() -= 0.5 * mu;  // eq. (48) with gamma = 0.5/m
     }
-    newtonDirection(pb);
+    force ? newtonDirectionForce(pb) : newtonDirection(pb);
     double alphaMax = maxStep();
     double sigmaMu = settings_.predictorCorrector ? lastSigma_ * mu : 0.5 * mu;
     // Gondzio's centrality correctors: push the products s_r lambda_r at a longer trial step back into
@@ -381,6 +553,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
       keepDs_ = ds_;
       keepDl_ = dl_;
       keepRc_ = rc_;
+      keepDsig_ = dsig_;
       const double lo = 0.1 * sigmaMu, hi = 10.0 * sigmaMu;
       for (int r = 0; r < m; ++r) {
         const double v = (s[r] + trial * ds_[r]) * (l[r] + trial * dl_[r]);
@@ -389,7 +562,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
         else if (v > hi) t = std::max(hi - v, -hi);
         rc_[r] -= t;
       }
-      newtonDirection(pb);
+      force ? newtonDirectionForce(pb) : newtonDirection(pb);
       const double alphaNew = maxStep();
       if (alphaNew >= 1.01 * alphaMax) {
         alphaMax = alphaNew;
@@ -398,6 +571,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
         ds_ = keepDs_;
         dl_ = keepDl_;
         rc_ = keepRc_;
+        dsig_ = keepDsig_;
         break;
       }
     }
@@ -410,6 +584,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
     y += alpha * dy_;
     s += alpha * ds_;
     l += alpha * dl_;
+    if (force) sig += alpha * dsig_;
   }
 }
 

@@ -23,11 +23,14 @@
 
 namespace gcd {
 
-/// Primal y, slacks s = g - A y and multipliers lambda (the contact forces) of a QP solve.
+/// Primal y, slacks s = g - A y and multipliers lambda (the contact forces) of a displacement-form solve.
+/// Force form (QpProblem::forceForm): y, the forces sigma, the force slacks s = z = -Phi' sigma and the
+/// kinematic multipliers lambda = kappa.
 struct QpSolution {
   Eigen::VectorXd y;       ///< (n)
   Eigen::VectorXd s;       ///< (m)
   Eigen::VectorXd lambda;  ///< (m)
+  Eigen::VectorXd sigma;   ///< (k) force form only
 };
 
 class InteriorPointSolver {
@@ -48,6 +51,11 @@ class InteriorPointSolver {
   void solveReduced(const QpProblem& problem, const Eigen::VectorXd& r1, const Eigen::VectorXd& r2,
                     Eigen::VectorXd& dy, Eigen::VectorXd& dl);
   double maxStep() const;
+  // Force form (QpProblem::forceForm).
+  void assembleForceBlocks(const QpProblem& problem, const Eigen::VectorXd& d);
+  void newtonDirectionForce(const QpProblem& problem);
+  void solveReducedForce(const QpProblem& problem, const Eigen::VectorXd& r1, const Eigen::VectorXd& r2,
+                         Eigen::VectorXd& dy, Eigen::VectorXd& dsig);
 
   SolverSettings settings_;
   std::unique_ptr<LinearSolver> symmetric_;  ///< Cholesky of the QP's K (CHOLMOD, or dense)
@@ -93,6 +101,22 @@ class InteriorPointSolver {
   Eigen::VectorXd keepDs_;   ///< (m)
   Eigen::VectorXd keepDl_;   ///< (m)
   Eigen::VectorXd keepRc_;   ///< (m)
+  // Force form workspace (k force components).
+  std::vector<int> wStart_;  ///< (blocks + 1) into wValues_, xValues_: k_b x k_b per block
+  std::vector<double> wValues_;  ///< W_b = Psi_b D_b Phi_b', row-major, unregularised
+  std::vector<double> xValues_;  ///< (W_b + rho I)^{-1}, row-major
+  Eigen::VectorXd dForce_;   ///< (m) D = kappa / z of the factorised K
+  Eigen::VectorXd rk_;       ///< (k) kinematic residual B y - c - Psi kappa
+  Eigen::VectorXd bsig_;     ///< (n) B' sigma
+  Eigen::VectorXd kr2_;      ///< (k) second block of the reduced right-hand side
+  Eigen::VectorXd ke2_;      ///< (k) its refinement residual
+  Eigen::VectorXd kw_;       ///< (k) X r2
+  Eigen::VectorXd kby_;      ///< (k) B dy
+  Eigen::VectorXd dsig_;     ///< (k) direction
+  Eigen::VectorXd csig_;     ///< (k) refinement correction
+  Eigen::VectorXd keepDsig_; ///< (k)
+  Eigen::VectorXd bestSig_;  ///< (k)
+  Eigen::VectorXd mv_;       ///< (m) scratch
   double lastSigma_ = 0.0;   ///< Mehrotra's centring parameter of the current iteration
   double refinementTarget_ = 0.0;  ///< iterative refinement stops below this scaled residual
   double dualScale_ = 1.0;         ///< force reference of the dual residual this iteration
@@ -100,6 +124,7 @@ class InteriorPointSolver {
   Eigen::VectorXd* y_ = nullptr;
   Eigen::VectorXd* s_ = nullptr;
   Eigen::VectorXd* l_ = nullptr;
+  Eigen::VectorXd* sig_ = nullptr;
 };
 
 }  // namespace gcd

@@ -24,7 +24,7 @@ SETTINGS = {
     "mechanismBound": 10.0,        # static limit: a disc moving more mean radii than this is a mechanism
     "rolling": True,               # rotations free (eq. 33); False: rotations locked (section 3.1)
     "frictionless": False,         # eq. (13): friction angles ignored
-    "dilation": -1.0,              # nu of non-associated sliding (LCP, 0 < nu < mu); negative: associated
+    "dilation": -1.0,              # nu of non-associated sliding (the LCP, 0 <= nu < mu); negative: associated
     "reachFactor": 2.0,            # potential contacts: safety factor on the relative free-flight motion
     "absoluteReach": 0.5,          # potential contacts: factor on the summed free-flight motion
     "minGap": 0.1,                 # potential contacts: gap always kept, in mean radii

@@ -1,5 +1,5 @@
-// Non-associated sliding (paper 4, nu < mu): the LCP solved by the same interior-point loop with an
-// unsymmetric factorisation (UMFPACK).
+// Non-associated sliding (paper 4, nu < mu): the LCP in the force form, solved by the same interior-point
+// loop with an unsymmetric factorisation (UMFPACK). nu = 0 is Coulomb friction without dilation.
 #include "TestScenes.hpp"
 
 #include "InputError.hpp"
@@ -13,7 +13,8 @@
 namespace gcd::test {
 namespace {
 
-TEST(NonAssociated, LcpPathWithGEqualFReproducesTheQp) {
+// nu = mu through the force form (Psi = Phi, LU, the other complementarity pairs) is the associated QP.
+TEST(NonAssociated, ForceFormWithNuEqualMuReproducesTheQp) {
   const Scene scene = randomPacking(300, 4, 1.0);
   StepSettings s;
   s.dt = 0.08;
@@ -21,25 +22,52 @@ TEST(NonAssociated, LcpPathWithGEqualFReproducesTheQp) {
   PotentialContactFinder finder;
   std::vector<PotentialContact> contacts;
   finder.find(scene, stepReach(scene, s), TriangulationKind::Regular, contacts);
-  StepAssembly as;
-  QpProblem qp;
-  assembleStep(scene, s, contacts, as, qp);
-  QpProblem lcp = qp;
-  lcp.gvalues = lcp.values;  // G = F through the unsymmetric path
-  ASSERT_FALSE(lcp.associated());
+  StepAssembly asQp, asLcp;
+  QpProblem qp, lcp;
+  assembleStep(scene, s, contacts, asQp, qp);
+  assembleStep(scene, s, contacts, asLcp, lcp, AssemblyForm::Force);
+  ASSERT_FALSE(qp.forceForm());
+  ASSERT_TRUE(lcp.forceForm());
   SolverSettings tight;
   tight.tolerance = 1e-9;
   InteriorPointSolver a(tight), b(tight);
   QpSolution x, z;
   ASSERT_EQ(a.solve(qp, x).status, SolverStatus::Solved);
   const SolveInfo info = b.solve(lcp, z);
-  ASSERT_EQ(info.status, SolverStatus::Solved);
-  EXPECT_LT((x.y - z.y).lpNorm<Eigen::Infinity>(), 1e-6);
-  EXPECT_LT((x.lambda - z.lambda).lpNorm<Eigen::Infinity>(), 1e-5 * std::max(1.0, x.lambda.maxCoeff()));
+  ASSERT_EQ(info.status, SolverStatus::Solved) << info.residual;
+  // The same optimum: z.y is feasible for the QP's rows and has its objective, both to the tolerance (the
+  // contact forces of this hyperstatic packing are not unique, the motion is).
+  Eigen::VectorXd ay;
+  qp.multiply(z.y, ay);
+  EXPECT_LT((ay - qp.g).maxCoeff(), 10 * tight.tolerance);
+  // Objective to the duality gap the tolerance allows: s'lambda <= tol (sum lambda + m |f|), see the solver.
+  const double fx = qp.objective(x.y), fz = qp.objective(z.y);
+  const double gapBound = tight.tolerance * (x.lambda.sum() + qp.rows() * qp.f.lpNorm<Eigen::Infinity>());
+  EXPECT_NEAR(fz, fx, 10 * gapBound);
+  EXPECT_LT((x.y - z.y).lpNorm<Eigen::Infinity>(), 1e-4);  // in mean radii
+  // The generalised contact forces agree: A' lambda = B' sigma (= f - H y).
+  Eigen::VectorXd fq = Eigen::VectorXd::Zero(qp.n), fl = Eigen::VectorXd::Zero(qp.n);
+  qp.multiplyTransposeAdd(x.lambda, fq);
+  lcp.kinematicsTransposeAdd(z.sigma, fl);
+  EXPECT_LT((fq - fl).lpNorm<Eigen::Infinity>(), 1e-4 * std::max(1.0, fq.lpNorm<Eigen::Infinity>()));
+  // And through the step: nu just below mu takes the LCP path and lands on the QP's motion.
+  s.solver.tolerance = 1e-9;
+  ContactDynamics qpStep(s);
+  StepSettings sl = s;
+  sl.dilation = std::tan(0.5) * (1.0 - 1e-12);
+  ContactDynamics lcpStep(sl);
+  const StepResult rq = qpStep.step(scene), rl = lcpStep.step(scene);
+  ASSERT_TRUE(rq.solved() && rl.solved());
+  for (size_t i = 0; i < scene.discs.size(); ++i)
+    EXPECT_LT((rq.discs[i].pos - rl.discs[i].pos).norm(), 1e-4 * rq.lengthScale) << "disc " << i;
 }
 
-TEST(NonAssociated, QuasiStaticSlidingDilatesByNuNotMu) {
-  const double mu = 0.4, nu = 0.01, du = 0.01;
+// Paper 3.2 / 4: imposed tangential increments in the static limit. The associated rule lifts the disc by
+// mu du on the first increment; nu lifts it by nu du; nu = 0 not at all. The force stays on the mu-cone.
+class QuasiStaticSliding : public ::testing::TestWithParam<double> {};
+
+TEST_P(QuasiStaticSliding, LiftsByNuDuNotMuDu) {
+  const double mu = 0.4, nu = GetParam(), du = 0.01;
   Scene scene;
   scene.discs.push_back(makeDisc(0, Vec2(0.0, 1.0), 1.0, 1.0, std::atan(mu)));
   scene.discs[0].blocked = kDofX;
@@ -51,20 +79,99 @@ TEST(NonAssociated, QuasiStaticSlidingDilatesByNuNotMu) {
   s.model = ContactModel::RotationsLocked;
   s.gravity = Vec2(0, -9.81);
   s.dilation = nu;
-  // The two rows of a contact differ by 2 nu |slip| only, so the inactive one keeps a multiplier of about
-  // tolerance / (2 nu |slip|): a tight tolerance is needed to see the force on the cone.
   s.solver.tolerance = 1e-10;
   ContactDynamics dyn(s);
+  const double weight = scene.discs[0].mass * 9.81;
   for (int inc = 1; inc <= 3; ++inc) {
     const StepResult r = dyn.step(scene);
     ASSERT_TRUE(r.solved()) << toString(r.solve.status);
     const double lift = r.discs[0].pos.y() - scene.discs[0].pos.y();
-    EXPECT_NEAR(lift, inc == 1 ? nu * du : 0.0, 1e-7) << "increment " << inc;  // associated: mu du
-    EXPECT_NEAR(std::abs(r.contacts[0].q), mu * r.contacts[0].p, 1e-3 * r.contacts[0].p);
+    EXPECT_NEAR(lift, inc == 1 ? nu * du : 0.0, 1e-8) << "increment " << inc;
+    const ContactResult& c = r.contacts[0];
+    EXPECT_NEAR(c.p, weight, 1e-5 * weight);
+    EXPECT_NEAR(std::abs(c.q), mu * c.p, 1e-6 * c.p);  // on the cone
+    EXPECT_GT(c.q * c.slip, 0.0);                      // conjugate to the slip
+    EXPECT_EQ(c.state, ContactState::Sliding);
     ContactDynamics::apply(r, scene);
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(Dilation, QuasiStaticSliding, ::testing::Values(0.0, 0.01, 0.2));
+
+// A block (rotations locked) of radius 0.25 resting on a floor tilted by beta (gravity rotated), mu = 0.4.
+struct TiltedBlock {
+  static constexpr double mu = 0.4, g = 9.81;
+  Scene scene;
+  StepSettings settings;
+  explicit TiltedBlock(double beta) {
+    scene.discs.push_back(makeDisc(0, Vec2(0.0, 0.25), 0.25, 3.0, std::atan(mu)));
+    scene.walls.push_back(makeWall(1, Vec2(0, 0), Vec2(0, 1), std::atan(mu)));
+    settings.dt = 0.02;
+    settings.model = ContactModel::RotationsLocked;
+    settings.gravity = Vec2(g * std::sin(beta), -g * std::cos(beta));
+    settings.solver.tolerance = 1e-10;
+  }
+};
+
+// A block (rotations locked) on an incline with Coulomb friction and no dilation: at rest below the
+// friction angle; above it a = g (sin beta - mu cos beta) along the slope, with no lift-off.
+struct InclineCase {
+  double betaDegrees;
+  bool slides;
+};
+class ZeroDilationIncline : public ::testing::TestWithParam<InclineCase> {};
+
+TEST_P(ZeroDilationIncline, RestsBelowAndSlidesAboveTheFrictionAngle) {
+  const double mu = TiltedBlock::mu, g = TiltedBlock::g, beta = GetParam().betaDegrees * kPi / 180.0;
+  TiltedBlock block(beta);  // friction angle 21.8 degrees
+  Scene& scene = block.scene;
+  StepSettings& s = block.settings;
+  s.dilation = 0.0;
+  ContactDynamics dyn(s);
+  const double a = GetParam().slides ? g * (std::sin(beta) - mu * std::cos(beta)) : 0.0;
+  const Disc& d = scene.discs[0];
+  for (int step = 1; step <= 10; ++step) {
+    const StepResult r = dyn.step(scene);
+    ASSERT_TRUE(r.solved()) << toString(r.solve.status);
+    const double t = step * s.dt;
+    const ContactResult& c = r.contacts[0];
+    EXPECT_NEAR(r.discs[0].vel.x(), a * t, 1e-6 * g * t) << "step " << step;
+    EXPECT_NEAR(r.discs[0].vel.y(), 0.0, 1e-8);
+    EXPECT_NEAR(r.discs[0].pos.y(), 0.25, 1e-9);  // no lift-off
+    EXPECT_NEAR(c.p, d.mass * g * std::cos(beta), 1e-6 * d.mass * g);
+    if (GetParam().slides) {
+      EXPECT_EQ(c.state, ContactState::Sliding);
+      EXPECT_NEAR(std::abs(c.q), mu * c.p, 1e-6 * c.p);
+    } else {
+      EXPECT_EQ(c.state, ContactState::Sticking);
+      EXPECT_NEAR(std::abs(c.q), d.mass * g * std::sin(beta), 1e-6 * d.mass * g);
+      EXPECT_NEAR(c.slip, 0.0, 1e-8);
+    }
+    ContactDynamics::apply(r, scene);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Slope, ZeroDilationIncline,
+                         ::testing::Values(InclineCase{15.0, false}, InclineCase{21.0, false},
+                                           InclineCase{23.0, true}, InclineCase{40.0, true}));
+
+// The associated rule kicks the same block off the slope: on the first step the closing is -mu |slip|.
+TEST(NonAssociated, AssociatedInclineLiftsOffWhereZeroDilationDoesNot) {
+  const double mu = TiltedBlock::mu;
+  TiltedBlock block(40.0 * kPi / 180.0);
+  const Scene& scene = block.scene;
+  StepSettings& s = block.settings;
+  const StepResult assoc = ContactDynamics(s).step(scene);
+  s.dilation = 0.0;
+  const StepResult coulomb = ContactDynamics(s).step(scene);
+  ASSERT_TRUE(assoc.solved() && coulomb.solved());
+  EXPECT_NEAR(assoc.contacts[0].closing, -mu * std::abs(assoc.contacts[0].slip), 1e-9);
+  EXPECT_GT(assoc.discs[0].pos.y() - 0.25, 0.5 * mu * std::abs(assoc.contacts[0].slip));
+  EXPECT_NEAR(coulomb.contacts[0].closing, 0.0, 1e-10);
+  EXPECT_NEAR(coulomb.discs[0].pos.y(), 0.25, 1e-10);
+}
+
+// Rolling free, Coulomb: on a 40 degree slope with mu = 0.2 the disc slides and spins (tan beta > 3 mu).
 TEST(NonAssociated, InclineAboveThresholdSlidesOnTheConeWithSmallDilation) {
   const double mu = 0.2, nu = 0.01, beta = 40.0 * kPi / 180.0, g = 9.81;
   Scene scene;
@@ -81,41 +188,62 @@ TEST(NonAssociated, InclineAboveThresholdSlidesOnTheConeWithSmallDilation) {
   const ContactResult& c = r.contacts[0];
   const Disc& d = scene.discs[0];
   EXPECT_EQ(c.state, ContactState::Sliding);
-  EXPECT_NEAR(std::abs(c.q), mu * c.p, 1e-4 * c.p);  // see QuasiStaticSlidingDilatesByNuNotMu
+  EXPECT_NEAR(std::abs(c.q), mu * c.p, 1e-6 * c.p);
   EXPECT_NEAR(c.closing, -nu * std::abs(c.slip), 1e-9);  // eq. (39)
   EXPECT_NEAR(d.mass * r.discs[0].vel.x() / s.dt, d.mass * g * std::sin(beta) - std::abs(c.q), 1e-6 * d.mass * g);
-  // Almost no kick off the floor: p within nu of the weight's normal component (associated: mu).
+  EXPECT_NEAR(d.inertia * r.discs[0].angVel / s.dt, -std::abs(c.q) * d.radius, 1e-6 * d.mass * g * d.radius);
   const double weight = d.mass * g * std::cos(beta);
-  EXPECT_LT(std::abs(c.p - weight), 0.05 * weight);
+  EXPECT_LT(std::abs(c.p - weight), 0.05 * weight);  // associated: a kick of order mu
 }
 
-TEST(NonAssociated, PackingSatisfiesEquilibriumConeAndTheFlowRule) {
+// A moving packing: equilibrium, the mu-cone, the nu flow rule (eq. 39) with its complementarity, and
+// maximal dissipation's sign (q conjugate to the slip), for nu = 0 and nu > 0.
+class PackingFlowRule : public ::testing::TestWithParam<double> {};
+
+TEST_P(PackingFlowRule, SatisfiesEquilibriumConeAndTheFlowRule) {
   const Scene scene = randomPacking(300, 6, 1.0);
   StepSettings s;
   s.dt = 0.08;
   s.gravity = Vec2(0, -9.81);
-  s.dilation = 0.05;
+  s.dilation = GetParam();
+  s.solver.tolerance = 1e-9;
   ContactDynamics dyn(s);
   const StepResult r = dyn.step(scene);
-  ASSERT_TRUE(r.solved()) << toString(r.solve.status) << " residual " << r.solve.residual;
+  ASSERT_EQ(r.solve.status, SolverStatus::Solved) << r.solve.residual;
   const KktReport k = checkKkt(scene, s, r);
   EXPECT_LT(k.equilibrium, 1e-5) << k.worst;
   EXPECT_LT(k.cone, 1e-9);
+  double pMax = 0.0;
+  for (const ContactResult& c : r.contacts) pMax = std::max(pMax, c.p);
+  const double L = r.lengthScale;
+  int sliding = 0;
   for (const ContactResult& c : r.contacts) {
     const double nu = std::min(s.dilation, c.mu);
-    EXPECT_LT(c.closing + nu * std::abs(c.slip) - c.gap, 1e-5 * r.lengthScale);
+    const double open = c.gap - c.closing - nu * std::abs(c.slip);  // >= 0, zero where loaded
+    EXPECT_GT(open, -1e-5 * L);
+    // Complementarity, relative to the largest force over a mean radius (the solver's measure): the gap
+    // that opens under a force, and the slip inside the cone.
+    EXPECT_LT(c.p / pMax * open / L, 1e-8);
+    EXPECT_LT((c.mu * c.p - std::abs(c.q)) / pMax * std::abs(c.slip) / L, 1e-8);
+    if (c.p > 1e-3 * pMax && std::abs(c.slip) > 1e-4 * L) {
+      EXPECT_GT(c.q * c.slip, 0.0);  // friction dissipates
+      if (std::abs(c.q) > 0.99 * c.mu * c.p) ++sliding;
+    }
   }
+  EXPECT_GE(sliding, 3);  // not vacuous: some loaded contacts slide
 }
 
-TEST(NonAssociated, ZeroDilationIsRejectedWithAReason) {
+INSTANTIATE_TEST_SUITE_P(Dilation, PackingFlowRule, ::testing::Values(0.0, 0.05));
+
+TEST(NonAssociated, NonFiniteDilationIsRejectedWithAReason) {
   StepSettings s;
   s.dt = 0.1;
-  s.dilation = 0.0;
+  s.dilation = std::nan("");
   try {
     ContactDynamics dyn(s);
     FAIL() << "no InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("dilation = 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("dilation"), std::string::npos) << e.what();
   }
 }
 

@@ -226,5 +226,13 @@ def test_dilation_selects_non_associated_sliding(O):
     O.dt = 1.0
     O.step()
     assert O.bodies[a].state.pos[1] - 1.0 == pytest.approx(0.01 * 0.01, abs=1e-7)
-    with pytest.raises(ValueError, match="dilation = 0"):
-        gcd.ContactDynamicsEngine(dilation=0.0)
+    # nu = 0: Coulomb friction without dilation. The weight closes the 1e-4 gap the first increment opened,
+    # and the disc slides on without lifting.
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), static=True, dilation=0.0, tolerance=1e-10)]
+    for _ in range(2):
+        O.step()
+        assert O.bodies[a].state.pos[1] == pytest.approx(1.0, abs=1e-9)
+        (c,) = gcd.contacts()
+        assert abs(c["q"]) == pytest.approx(0.4 * c["p"], rel=1e-6)
+    with pytest.raises(ValueError, match="dilation"):
+        gcd.ContactDynamicsEngine(dilation=float("nan"))
