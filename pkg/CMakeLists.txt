@@ -9,6 +9,7 @@ add_library(gcd_core STATIC
   solver/InteriorPointSolver.cpp
   solver/QpProblem.cpp
   solver/SolverSettings.cpp
+  solver/KluSolver.cpp
   solver/UmfpackSolver.cpp
   util/Packing.cpp
 )

@@ -50,7 +50,7 @@ void InteriorPointSolver::preparePattern(const QpProblem& pb, SolveInfo& info) {
   }
   const auto t0 = Clock::now();
   const int n = pb.n;
-  if (full && !lu_) lu_ = settings_.dense ? makeDenseSolver() : makeUmfpackSolver();
+  if (full && !lu_) lu_ = settings_.dense ? makeDenseSolver() : makeKluSolver();
   LinearSolver* solver = full ? lu_.get() : symmetric_.get();
   // Upper-triangle entries bucketed by column (a counting pass, then a small sort per column): about 4x
   // faster than sorting all (row, column) keys at 1,500 discs, and this runs whenever contacts change.

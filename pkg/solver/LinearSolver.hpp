@@ -35,6 +35,8 @@ class LinearSolver {
 std::unique_ptr<LinearSolver> makeCholmodSolver();
 /// Sparse LU from SuiteSparse UMFPACK, for the unsymmetric systems of non-associated sliding (whole pattern).
 std::unique_ptr<LinearSolver> makeUmfpackSolver();
+/// Sparse LU from SuiteSparse KLU (AMD ordering, partial pivoting): the default for the unsymmetric systems.
+std::unique_ptr<LinearSolver> makeKluSolver();
 /// Dense Cholesky (Eigen LLT): the reference path for tests.
 std::unique_ptr<LinearSolver> makeDenseSolver();
 

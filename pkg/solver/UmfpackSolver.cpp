@@ -12,7 +12,13 @@ namespace {
 
 class UmfpackSolver final : public LinearSolver {
  public:
-  UmfpackSolver() { umfpack_di_defaults(control_); }
+  // The pattern of K is symmetric (only its values are not): the symmetric strategy orders A + A' with AMD
+  // and prefers diagonal pivots, which keeps the fill near that of the Cholesky factor.
+  UmfpackSolver() {
+    umfpack_di_defaults(control_);
+    control_[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
+    control_[UMFPACK_IRSTEP] = 0;  // the interior-point loop refines against the unregularised system itself
+  }
   ~UmfpackSolver() override { release(); }
   UmfpackSolver(const UmfpackSolver&) = delete;
   UmfpackSolver& operator=(const UmfpackSolver&) = delete;
