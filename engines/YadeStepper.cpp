@@ -78,6 +78,7 @@ YadeStepper::YadeStepper(const bp::dict& d) {
   v.tolerance = get<double>(d, "tolerance", v.tolerance);
   v.acceptableTolerance = get<double>(d, "acceptableTolerance", std::max(v.acceptableTolerance, v.tolerance));
   v.maxIterations = get<int>(d, "maxIterations", v.maxIterations);
+  v.stallIterations = get<int>(d, "stallIterations", v.stallIterations);
   v.stepFraction = get<double>(d, "stepFraction", v.stepFraction);
   v.centralityCorrectors = get<int>(d, "centralityCorrectors", v.centralityCorrectors);
   settings_ = s;
@@ -249,6 +250,7 @@ bp::dict YadeStepper::info() const {
   d["solved"] = last_.solved();
   d["iterations"] = s.iterations;
   d["residual"] = s.residual;
+  d["stalled"] = s.stalled;
   d["primalResidual"] = s.primalResidual;
   d["dualResidual"] = s.dualResidual;
   d["complementarity"] = s.complementarity;

@@ -37,6 +37,7 @@ void ContactDynamics::setSettings(const StepSettings& settings) {
                     a.dualRegularization == b->dualRegularization &&
                     a.predictorCorrector == b->predictorCorrector &&
                     a.centralityCorrectors == b->centralityCorrectors && a.divergenceBound == b->divergenceBound &&
+                    a.stallIterations == b->stallIterations &&
                     a.dense == b->dense;
   if (!same) solver_ = std::make_unique<InteriorPointSolver>(settings.solver);
   settings_ = settings;

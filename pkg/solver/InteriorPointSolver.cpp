@@ -14,6 +14,7 @@ const char* toString(SolverStatus status) {
     case SolverStatus::Solved: return "solved";
     case SolverStatus::AlmostSolved: return "almost solved";
     case SolverStatus::MaxIterations: return "max iterations";
+    case SolverStatus::Stalled: return "stalled";
     case SolverStatus::InfeasibleOrUnbounded: return "infeasible or unbounded";
     case SolverStatus::NumericalError: return "numerical error";
   }
@@ -397,7 +398,9 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
   double best = std::numeric_limits<double>::infinity();
   double bestPrimal = 0.0, bestDual = 0.0, bestComp = 0.0;
   const auto finish = [&](SolverStatus status) {
-    const bool recoverable = status == SolverStatus::MaxIterations || status == SolverStatus::NumericalError;
+    const bool recoverable = status == SolverStatus::MaxIterations || status == SolverStatus::Stalled ||
+                             status == SolverStatus::NumericalError;
+    info.stalled = status == SolverStatus::Stalled;
     if (recoverable && best < info.residual) {
       y = bestY_;
       s = bestS_;
@@ -466,7 +469,9 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
     l = l.cwiseMax(floor);
   }
 
-  int stalled = 0;
+  int stalled = 0;        // consecutive steps shorter than kStallStep
+  int windowStart = 0;    // iteration at which the best residual last halved
+  double windowBest = std::numeric_limits<double>::infinity();
   // Force reference of the relative residuals: the largest generalised load (external plus inertial, in the
   // force scale); floored so that a problem with no load at all is judged absolutely.
   const double loadRef = std::max(infNorm(pb.f), kLoadFloor);
@@ -502,6 +507,10 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
     info.iterations = it;
     if (!std::isfinite(info.residual)) return finish(SolverStatus::NumericalError);
     if (info.residual <= settings_.tolerance) return finish(SolverStatus::Solved);
+    if (info.residual <= 0.5 * windowBest) {
+      windowBest = info.residual;
+      windowStart = it;
+    }
     if (info.residual < best) {
       best = info.residual;
       bestPrimal = info.primalResidual;
@@ -515,6 +524,7 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
     if (infNorm(y) > settings_.divergenceBound || infNorm(force ? s : l) > settings_.divergenceBound)
       return finish(SolverStatus::InfeasibleOrUnbounded);
     if (it == settings_.maxIterations) return finish(SolverStatus::MaxIterations);
+    if (it - windowStart >= settings_.stallIterations) return finish(SolverStatus::Stalled);
 
     // The reduced solve must not add more than a small fraction of the dual tolerance to rd.
     refinementTarget_ = 0.1 * std::min(settings_.tolerance, info.residual);
@@ -577,10 +587,9 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
     }
     const double alpha = std::min(1.0, settings_.stepFraction * alphaMax);
     info.stepLengths.push_back(alpha);
-    // No progress for three iterations: the directions are no longer accurate enough to move (a loss of
-    // precision, not a property of the problem).
+    // No progress for three iterations: the directions are no longer accurate enough to move.
     stalled = alpha < kStallStep ? stalled + 1 : 0;
-    if (stalled >= 3) return finish(SolverStatus::NumericalError);
+    if (stalled >= 3) return finish(SolverStatus::Stalled);
     y += alpha * dy_;
     s += alpha * ds_;
     l += alpha * dl_;

@@ -22,6 +22,7 @@ void validate(const SolverSettings& s) {
   require(s.acceptableTolerance >= s.tolerance && s.acceptableTolerance < 1, "acceptableTolerance",
           s.acceptableTolerance, "[tolerance, 1)");
   require(s.maxIterations >= 1, "maxIterations", s.maxIterations, "[1, inf)");
+  require(s.stallIterations >= 1, "stallIterations", s.stallIterations, "[1, inf)");
   require(s.stepFraction > 0 && s.stepFraction < 1, "stepFraction", s.stepFraction, "(0, 1)");
   require(s.regularization >= 0 && s.regularization <= 1e-2, "regularization", s.regularization, "[0, 1e-2]");
   require(s.dualRegularization >= 0 && s.dualRegularization <= 1e-4, "dualRegularization",

@@ -8,7 +8,10 @@ namespace gcd {
 enum class SolverStatus {
   Solved,                 ///< KKT residuals below tolerance
   AlmostSolved,           ///< stalled or out of iterations, best iterate below SolverSettings::acceptableTolerance
-  MaxIterations,          ///< iteration limit reached before convergence
+                          ///< (SolveInfo::stalled tells which)
+  MaxIterations,          ///< iteration limit reached, best iterate above the acceptable tolerance
+  Stalled,                ///< the residual stopped decreasing (SolverSettings::stallIterations), best iterate
+                          ///< above the acceptable tolerance
   InfeasibleOrUnbounded,  ///< iterates diverge: no admissible motion (infeasible) or a mechanism (unbounded)
   NumericalError,         ///< factorisation failed or a NaN appeared
 };
@@ -22,6 +25,7 @@ struct SolveInfo {
   int factorizations = 0;               ///< numeric factorisations done (iterations + the initial point)
   int solves = 0;                       ///< forward/back substitution pairs (directions, refinement)
   double residual = 0.0;                ///< final scaled KKT residual: max of the three below
+  bool stalled = false;                 ///< the loop ended on the stall rule (SolverSettings::stallIterations)
   double primalResidual = 0.0;          ///< final ||A y + s - g||_inf (scaled: in mean radii)
   double dualResidual = 0.0;            ///< final ||H y - f + A' lambda||_inf / max(||f||_inf, ||A' lambda||_inf)
   /// final complementarity: the larger of (s' lambda / m) / (mean lambda + ||f||_inf) and the duality gap

@@ -12,8 +12,8 @@ writes pos, ori, vel and angVel back. See README.md.
 import yade  # noqa: F401  (registers YADE's Vector3/Quaternion converters before _gcd loads)
 
 from ._gcd import deposit
-from .engine import (ContactDynamicsEngine, StepError, info, contacts, wallForces, setPlatenForce, mirrorLoop,
-                     SETTINGS)
+from .engine import (ContactDynamicsEngine, StepError, info, contacts, stepLog, wallForces, setPlatenForce,
+                     mirrorLoop, SETTINGS)
 
-__all__ = ["ContactDynamicsEngine", "StepError", "info", "contacts", "wallForces", "setPlatenForce", "mirrorLoop",
+__all__ = ["ContactDynamicsEngine", "StepError", "info", "contacts", "stepLog", "wallForces", "setPlatenForce", "mirrorLoop",
            "deposit", "SETTINGS"]

@@ -19,6 +19,7 @@ SETTINGS = {
     "tolerance": 1e-6,             # interior-point KKT tolerance (relative, see README)
     "acceptableTolerance": 1e-4,   # a stalled solve below this is "almost solved" and accepted
     "maxIterations": 50,           # interior-point iterations per step
+    "stallIterations": 10,         # stop when the best residual has not halved in this many iterations
     "static": False,               # static limit dt -> infinity (eq. 35): O.dt is a pseudo-time increment
     "staticRegularization": 1e-3,  # static limit: small inertia on the discs (scaled), see README
     "mechanismBound": 10.0,        # static limit: a disc moving more mean radii than this is a mechanism
@@ -55,6 +56,7 @@ class _Session:
         self.stepper = _gcd.YadeStepper(settings)
         self.mirror = settings.get("mirrorInteractions", False)
         self.lastIter = None
+        self.log = []
 
 
 _sessions = {}
@@ -88,8 +90,10 @@ def _run(label, key):
     except Exception:
         _rearm(O, label)
         raise
+    d = s.stepper.info()
+    s.log.append({"iter": O.iter, "time": O.time, "status": d["status"], "stalled": d["stalled"],
+                  "iterations": d["iterations"], "residual": d["residual"], "looseDiscs": d.get("looseDiscs")})
     if not solved:
-        d = s.stepper.info()
         s.lastIter = None
         _rearm(O, label)
         raise StepError(
@@ -145,6 +149,14 @@ def setPlatenForce(O, wallId, force):
     f = [0.0, 0.0, 0.0]
     f[axis] = float(force)
     O.forces.setPermF(wallId, tuple(f))
+
+
+def stepLog(label=_LABEL):
+    """One record per step the engine `label` attempted since its session began (a new session starts when
+    its settings change or O.iter jumps, e.g. after O.load): iter, time, status ('solved', 'almost solved',
+    'stalled', ...), stalled (the solve ended on the stall rule), iterations, final residual, looseDiscs."""
+    s = _sessions.get(label)
+    return list(s.log) if s is not None else []
 
 
 def info(label=_LABEL):

@@ -235,6 +235,34 @@ TEST_P(PackingFlowRule, SatisfiesEquilibriumConeAndTheFlowRule) {
 
 INSTANTIATE_TEST_SUITE_P(Dilation, PackingFlowRule, ::testing::Values(0.0, 0.05));
 
+// Paper 4.5: the LCP's residual stalls. Below an unreachable tolerance the loop stops on the stall rule
+// and returns its best iterate: accepted (AlmostSolved) under the acceptable tolerance, else Stalled and
+// the step leaves no state behind.
+TEST(NonAssociated, StallRuleReturnsTheBestIterateWithItsStatus) {
+  const Scene scene = randomPacking(300, 6, 1.0);
+  StepSettings s;
+  s.dt = 0.08;
+  s.gravity = Vec2(0, -9.81);
+  s.dilation = 0.0;
+  s.solver.tolerance = 1e-15;
+  s.solver.stallIterations = 4;
+  const StepResult r = ContactDynamics(s).step(scene);
+  EXPECT_EQ(r.solve.status, SolverStatus::AlmostSolved) << toString(r.solve.status);
+  EXPECT_TRUE(r.solve.stalled);
+  EXPECT_LT(r.solve.iterations, s.solver.maxIterations);
+  const auto& h = r.solve.residualHistory;
+  EXPECT_EQ(r.solve.residual, *std::min_element(h.begin(), h.end()));
+  EXPECT_LT(r.solve.residual, 1e-6);
+  ASSERT_TRUE(r.solved());
+  EXPECT_EQ(r.discs.size(), scene.discs.size());
+
+  s.solver.acceptableTolerance = 1e-15;
+  const StepResult f = ContactDynamics(s).step(scene);
+  EXPECT_EQ(f.solve.status, SolverStatus::Stalled) << toString(f.solve.status);
+  EXPECT_FALSE(f.solved());
+  EXPECT_TRUE(f.discs.empty());
+}
+
 TEST(NonAssociated, NonFiniteDilationIsRejectedWithAReason) {
   StepSettings s;
   s.dt = 0.1;

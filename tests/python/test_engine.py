@@ -234,5 +234,8 @@ def test_dilation_selects_non_associated_sliding(O):
         assert O.bodies[a].state.pos[1] == pytest.approx(1.0, abs=1e-9)
         (c,) = gcd.contacts()
         assert abs(c["q"]) == pytest.approx(0.4 * c["p"], rel=1e-6)
+    log = gcd.stepLog()
+    assert [e["iter"] for e in log] == [1, 2] and all(e["status"] == "solved" for e in log)
+    assert all(e["residual"] <= 1e-10 and not e["stalled"] for e in log)
     with pytest.raises(ValueError, match="dilation"):
         gcd.ContactDynamicsEngine(dilation=float("nan"))
