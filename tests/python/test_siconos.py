@@ -1,0 +1,124 @@
+"""gcd's frictional contact step (nu = 0: Coulomb friction without dilation, paper 4) against an independent
+solver of the same discrete problem: Siconos' 2D frictional-contact solvers (fc2d NSGS, Debian's
+python3-siconos), set up from the scene's geometry by siconos_reference.py.
+
+With theta = 1 one gcd step is the Moreau-Jean step the reference solves: M (v - v0) = dt f_ext + impulses,
+Signorini on the new gap g0 + dt u_N >= 0 and Coulomb's law on the slip rate. Both problems use the contact
+pairs of gcd's potential-contact set (open ones included, with their gaps). gcd runs at a tolerance of
+1e-13: its complementarity measure is relative to the largest force over a mean radius, and a contact of
+this stiff system (m / dt^2 = 1e4 N/m) moves its force by 1e-5 p per 1e-9 m of gap, so 1e-10 would agree to
+only ~1e-5 (measured); at 1e-13 the two agree to ~5e-10.
+"""
+import math
+
+import numpy as np
+import pytest
+from yade import utils
+
+import gcd
+from scenes import disc, material
+import siconos_reference as ref
+
+G = 9.81
+DT = 0.01
+R = 0.5
+THICKNESS = 1.0
+
+
+def pyramid(O, rows, mu, spacing=0.01):
+    """Discs of radius R stacked in `rows` rows (the base with `rows` discs, gaps of `spacing` R between the
+    discs of a row, each upper disc resting on two below) on a floor with the grains' friction."""
+    mat = material(O, friction=math.atan(mu), density=1.0 / (math.pi * R * R))  # 1 kg per metre of thickness
+    pitch = 2 * R * (1 + spacing / 2)
+    rise = math.sqrt((2 * R) ** 2 - (pitch / 2) ** 2)
+    ids = []
+    for row in range(rows):
+        for k in range(rows - row):
+            x = (k + row / 2) * pitch
+            ids.append(disc(O, (x, R + row * rise), R, mat, thickness=THICKNESS))
+    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=mat))
+    return ids
+
+
+def referenceStep(O, ids, contacts, mu):
+    """The Siconos solution from the current state, for gcd's contact pairs."""
+    index = {b: i for i, b in enumerate(ids)}
+    discs = []
+    for b in ids:
+        s = O.bodies[b].state
+        discs.append(dict(pos=(s.pos[0], s.pos[1]), radius=O.bodies[b].shape.radius, mass=s.mass,
+                          inertia=s.inertia[2], vel=(s.vel[0], s.vel[1]), angvel=s.angVel[2]))
+    walls = [dict(point=(0.0, 0.0), normal=(0.0, 1.0))]
+    pairs = [(index[c["ids"][0]], ("wall", 0)) if c["wall"] else (index[c["ids"][0]], index[c["ids"][1]])
+             for c in contacts]
+    return ref.solve_step(discs, walls, pairs, DT, (0.0, -G), mu, tol=1e-13, max_residual=1e-9)
+
+
+def gcdStep(O, ids, mu, **engine):
+    """One gcd step; returns the initial state's reference solution too (same contact pairs)."""
+    before = [(tuple(O.bodies[b].state.pos), tuple(O.bodies[b].state.vel), tuple(O.bodies[b].state.angVel))
+              for b in ids]
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0), tolerance=1e-13, acceptableTolerance=1e-12, **engine)]
+    O.dt = DT
+    # The reference needs gcd's contact set: take it from a step, then restore the state and step again.
+    O.step()
+    contacts = gcd.contacts()
+    for b, (pos, vel, ang) in zip(ids, before):
+        O.bodies[b].state.pos, O.bodies[b].state.vel, O.bodies[b].state.angVel = pos, vel, ang
+    expected = referenceStep(O, ids, contacts, mu)
+    O.step()
+    return gcd.contacts(), expected
+
+
+def compare(O, ids, contacts, expected):
+    pMax = max(c["p"] for c in expected["contacts"])
+    for c, e in zip(contacts, expected["contacts"]):
+        assert c["p"] == pytest.approx(e["p"], abs=1e-8 * pMax), (c["ids"], c["p"], e["p"])
+        assert c["q"] == pytest.approx(e["q"], abs=1e-8 * pMax), (c["ids"], c["q"], e["q"])
+    for k, b in enumerate(ids):
+        s = O.bodies[b].state
+        v = (s.vel[0], s.vel[1], s.angVel[2] * R)
+        for a, e in zip(v, expected["vel"][k] * (1.0, 1.0, R)):
+            assert a == pytest.approx(e, abs=1e-8 * G * DT), (b, v, expected["vel"][k])
+
+
+def test_pile_at_rest_matches_siconos(O):
+    # Three discs, the base two 0.01 R apart: statically determinate (ground p = 1.5 m g each), held by
+    # friction, at rest. gcd (nu = 0) and Siconos NSGS give the same forces and no motion, step after step.
+    mu = 0.5
+    ids = pyramid(O, 2, mu)
+    for _ in range(3):
+        contacts, expected = gcdStep(O, ids, mu, dilation=0.0)
+        compare(O, ids, contacts, expected)
+        ground = sorted(c["p"] for c in contacts if c["wall"])
+        assert ground == pytest.approx([1.5 * G, 1.5 * G], rel=1e-6)
+        assert max(abs(x) for b in ids for x in O.bodies[b].state.vel) < 1e-8
+
+
+def test_collapsing_pile_matches_siconos(O):
+    # Six discs (3-2-1) with mu = 0.3: the pile spreads, its contacts slide and the solution is unique
+    # (Lemke and NSGS agree). Three steps, each compared from gcd's state.
+    mu = 0.3
+    ids = pyramid(O, 3, mu)
+    for step in range(3):
+        contacts, expected = gcdStep(O, ids, mu, dilation=0.0)
+        compare(O, ids, contacts, expected)
+        sliding = [c for c in contacts if c["state"] == "sliding" and abs(c["slip"]) > 1e-6]
+        assert sliding, "the test must exercise sliding contacts"
+        for c in sliding:
+            assert abs(c["gap"] - c["closing"]) < 1e-10  # no dilation: the new gap is zero under load
+    assert max(abs(O.bodies[b].state.vel[0]) for b in ids) > 1e-3  # it moves
+
+
+def test_associated_rule_differs_from_coulomb(O):
+    # The same collapsing pile with the associated rule: sliding contacts dilate by mu |slip| (paper 3.2),
+    # which the Coulomb reference does not do; its forces differ measurably.
+    mu = 0.3
+    ids = pyramid(O, 3, mu)
+    contacts, expected = gcdStep(O, ids, mu)
+    dilating = [c for c in contacts if c["state"] == "sliding" and abs(c["slip"]) > 1e-6]
+    assert dilating
+    for c in dilating:
+        assert c["closing"] == pytest.approx(-mu * abs(c["slip"]), abs=1e-9)
+    diff = max(abs(c["p"] - e["p"]) for c, e in zip(contacts, expected["contacts"]))
+    assert diff > 1e-3 * max(e["p"] for e in expected["contacts"])
