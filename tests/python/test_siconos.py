@@ -82,32 +82,34 @@ def compare(O, ids, contacts, expected):
             assert a == pytest.approx(e, abs=1e-8 * G * DT), (b, v, expected["vel"][k])
 
 
+def coulombSteps(O, rows, mu, steps):
+    """`steps` gcd steps (nu = 0) of a pyramid, each compared with Siconos from the same state; yields the
+    step's contacts."""
+    ids = pyramid(O, rows, mu)
+    for _ in range(steps):
+        contacts, expected = gcdStep(O, ids, mu, dilation=0.0)
+        compare(O, ids, contacts, expected)
+        yield contacts
+
+
 def test_pile_at_rest_matches_siconos(O):
     # Three discs, the base two 0.01 R apart: statically determinate (ground p = 1.5 m g each), held by
     # friction, at rest. gcd (nu = 0) and Siconos NSGS give the same forces and no motion, step after step.
-    mu = 0.5
-    ids = pyramid(O, 2, mu)
-    for _ in range(3):
-        contacts, expected = gcdStep(O, ids, mu, dilation=0.0)
-        compare(O, ids, contacts, expected)
+    for contacts in coulombSteps(O, 2, 0.5, 3):
         ground = sorted(c["p"] for c in contacts if c["wall"])
         assert ground == pytest.approx([1.5 * G, 1.5 * G], rel=1e-6)
-        assert max(abs(x) for b in ids for x in O.bodies[b].state.vel) < 1e-8
+        assert max(abs(x) for b in O.bodies for x in b.state.vel) < 1e-8
 
 
 def test_collapsing_pile_matches_siconos(O):
     # Six discs (3-2-1) with mu = 0.3: the pile spreads, its contacts slide and the solution is unique
     # (Lemke and NSGS agree). Three steps, each compared from gcd's state.
-    mu = 0.3
-    ids = pyramid(O, 3, mu)
-    for step in range(3):
-        contacts, expected = gcdStep(O, ids, mu, dilation=0.0)
-        compare(O, ids, contacts, expected)
+    for contacts in coulombSteps(O, 3, 0.3, 3):
         sliding = [c for c in contacts if c["state"] == "sliding" and abs(c["slip"]) > 1e-6]
         assert sliding, "the test must exercise sliding contacts"
         for c in sliding:
             assert abs(c["gap"] - c["closing"]) < 1e-10  # no dilation: the new gap is zero under load
-    assert max(abs(O.bodies[b].state.vel[0]) for b in ids) > 1e-3  # it moves
+    assert max(abs(b.state.vel[0]) for b in O.bodies) > 1e-3  # it moves
 
 
 def test_associated_rule_differs_from_coulomb(O):
