@@ -31,6 +31,7 @@ double secondsSince(Clock::time_point t0) {
 constexpr int kRefinementSteps = 6;  // at most, per direction; usually 0-2
 constexpr double kStallStep = 1e-8;
 constexpr double kLoadFloor = 1e-6;
+constexpr double kDivergenceJump = 1e3;
 
 double infNorm(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
 
@@ -524,6 +525,9 @@ SolveInfo InteriorPointSolver::solve(const QpProblem& pb, QpSolution& sol) {
     if (infNorm(y) > settings_.divergenceBound || infNorm(force ? s : l) > settings_.divergenceBound)
       return finish(SolverStatus::InfeasibleOrUnbounded);
     if (it == settings_.maxIterations) return finish(SolverStatus::MaxIterations);
+    // A jump far above the best residual: the directions have run out of precision (D = lambda/s beyond
+    // what double precision resolves; seen with the force form below ~1e-9). Stop on the best iterate.
+    if (info.residual > kDivergenceJump * best) return finish(SolverStatus::Stalled);
     if (it - windowStart >= settings_.stallIterations) return finish(SolverStatus::Stalled);
 
     // The reduced solve must not add more than a small fraction of the dual tolerance to rd.

@@ -16,8 +16,9 @@ struct SolverSettings {
   /// Maximum number of interior-point iterations (each one numeric factorisation). Range >= 1.
   int maxIterations = 50;
   /// Stall rule (paper 4.5: with nu < mu progress often stalls, "usually after 40 or so iterations"): the
-  /// loop stops when the best residual has not halved in this many iterations, or when three steps in a
-  /// row are shorter than 1e-8. It then returns its best iterate with status Solved, AlmostSolved (at most
+  /// loop stops when the best residual has not halved in this many iterations, when three steps in a
+  /// row are shorter than 1e-8, or when the residual jumps 1000-fold above the best one (directions that
+  /// have run out of precision). It then returns its best iterate with status Solved, AlmostSolved (at most
   /// acceptableTolerance) or Stalled, and SolveInfo::stalled set. Range >= 1.
   int stallIterations = 10;
   /// Fraction of the step to the boundary of the positive orthant / cone (the paper's theta ~ 0.9 in
