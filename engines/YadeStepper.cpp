@@ -65,6 +65,8 @@ YadeStepper::YadeStepper(const bp::dict& d) {
     s.model = get<bool>(d, "rolling", true) ? ContactModel::Rolling : ContactModel::RotationsLocked;
   s.contacts.reachFactor = get<double>(d, "reachFactor", s.contacts.reachFactor);
   s.contacts.minGap = get<double>(d, "minGap", s.contacts.minGap);
+  s.contacts.verifyRounds = get<int>(d, "verifyRounds", s.contacts.verifyRounds);
+  s.contacts.verifyOverlap = get<double>(d, "verifyOverlap", s.contacts.verifyOverlap);
   s.contacts.absoluteReach = get<double>(d, "absoluteReach", s.contacts.absoluteReach);
   const std::string tri = get<std::string>(d, "triangulation", "regular");
   if (tri != "regular" && tri != "delaunay")
@@ -223,19 +225,7 @@ bool YadeStepper::step(const bp::object& O) {
   readSeconds_ = secondsSince(t0);
   last_ = dynamics_->step(scene_);
   hasResult_ = true;
-  maxOverlap_ = 0.0;
   if (!last_.solved()) return false;
-  for (const ContactResult& c : last_.contacts) {
-    double gap;
-    if (c.wall) {
-      const Wall& w = scene_.walls[c.indexB];
-      gap = w.normal.dot(last_.discs[c.indexA].pos - last_.wallPoints[c.indexB]) - scene_.discs[c.indexA].radius;
-    } else {
-      gap = (last_.discs[c.indexB].pos - last_.discs[c.indexA].pos).norm() - scene_.discs[c.indexA].radius -
-            scene_.discs[c.indexB].radius;
-    }
-    maxOverlap_ = std::max(maxOverlap_, -gap / last_.lengthScale);
-  }
   const auto tw = Clock::now();
   writeScene(dt);
   writeSeconds_ = secondsSince(tw);
@@ -269,7 +259,8 @@ bp::dict YadeStepper::info() const {
   d["stepSeconds"] = last_.stepSeconds;
   d["readSeconds"] = readSeconds_;
   d["writeSeconds"] = writeSeconds_;
-  d["maxOverlap"] = maxOverlap_;
+  d["maxOverlap"] = last_.maxOverlap;
+  d["addedContacts"] = last_.addedContacts;
   bp::dict wallForces;
   for (size_t w = 0; w < scene_.walls.size() && w < last_.wallForces.size(); ++w)
     wallForces[scene_.walls[w].id] = bp::make_tuple(last_.wallForces[w].x(), last_.wallForces[w].y());

@@ -51,7 +51,6 @@ class YadeStepper {
   bool hasResult_ = false;
   double readSeconds_ = 0.0;
   double writeSeconds_ = 0.0;
-  double maxOverlap_ = 0.0;  // largest overlap after the last step, over the mean radius
 };
 
 }  // namespace gcd

@@ -43,6 +43,51 @@ void ContactDynamics::setSettings(const StepSettings& settings) {
   settings_ = settings;
 }
 
+// The scene moved by the current solution; pairs overlapping there by more than the verification
+// threshold that are not potential contacts are appended to contacts_ (with their initial geometry) when
+// `add`. Records the largest overlap of the new configuration in result.maxOverlap.
+int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& as, StepResult& result, bool add) {
+  const StepSettings& s = settings_;
+  moved_ = scene;
+  for (size_t i = 0; i < scene.discs.size(); ++i) {
+    const std::array<double, 3> dx = discDisplacement(as, static_cast<int>(i), solution_.y);
+    moved_.discs[i].pos += Vec2(dx[0], dx[1]);
+  }
+  for (size_t w = 0; w < scene.walls.size(); ++w)
+    moved_.walls[w].point += wallDisplacement(scene, as, static_cast<int>(w), solution_.y);
+  ReachInput touching;
+  touching.discReach.assign(scene.discs.size(), Vec2::Zero());
+  touching.wallReach.assign(scene.walls.size(), Vec2::Zero());
+  touching.reachFactor = touching.absoluteReach = touching.minGap = 0.0;
+  checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
+  const long nd = static_cast<long>(scene.discs.size()), stride = nd + static_cast<long>(scene.walls.size());
+  const auto key = [nd, stride](const PotentialContact& c) { return c.i * stride + (c.wall >= 0 ? nd + c.wall : c.j); };
+  keys_.clear();
+  for (const PotentialContact& c : contacts_) keys_.push_back(key(c));
+  std::sort(keys_.begin(), keys_.end());
+  const double L = as.lengthScale, threshold = s.contacts.verifyOverlap * L;
+  result.maxOverlap = 0.0;
+  int added = 0;
+  for (const PotentialContact& c : overlaps_) {
+    result.maxOverlap = std::max(result.maxOverlap, -c.gap / L);
+    if (!add || -c.gap <= threshold || std::binary_search(keys_.begin(), keys_.end(), key(c))) continue;
+    PotentialContact p = c;  // the same pair with the geometry at the start of the step
+    const Disc& a = scene.discs[c.i];
+    if (c.wall >= 0) {
+      const Wall& w = scene.walls[c.wall];
+      p.normal = w.normal.normalized();
+      p.gap = p.normal.dot(a.pos - w.point) - a.radius;
+    } else {
+      const Vec2 d = scene.discs[c.j].pos - a.pos;
+      p.normal = d.normalized();
+      p.gap = d.norm() - a.radius - scene.discs[c.j].radius;
+    }
+    contacts_.push_back(p);
+    ++added;
+  }
+  return added;
+}
+
 StepResult ContactDynamics::step(const Scene& scene) {
   const auto t0 = Clock::now();
   const StepSettings& s = settings_;
@@ -55,19 +100,29 @@ StepResult ContactDynamics::step(const Scene& scene) {
   result.contactSeconds = secondsSince(tc);
   result.nonEdgePairs = finder_.nonEdgePairs();
 
-  const auto ta = Clock::now();
   StepAssembly as;
-  assembleStep(scene, s, contacts_, as, problem_);
-  result.assemblySeconds = secondsSince(ta);
-  result.lengthScale = as.lengthScale;
-  result.forceScale = as.forceScale;
+  for (int round = 0;; ++round) {
+    const auto ta = Clock::now();
+    assembleStep(scene, s, contacts_, as, problem_);
+    result.assemblySeconds += secondsSince(ta);
+    result.lengthScale = as.lengthScale;
+    result.forceScale = as.forceScale;
 
-  result.solve = solver_->solve(problem_, solution_);
-  // The static limit is regularised (StepSettings::staticRegularization), so a load the assembly cannot
-  // carry shows as an enormous displacement instead of an unbounded program.
-  if (s.mode == StepMode::Static && result.solved() && solution_.y.size() > 0 &&
-      solution_.y.lpNorm<Eigen::Infinity>() > s.mechanismBound)
-    result.solve.status = SolverStatus::InfeasibleOrUnbounded;
+    result.solve = solver_->solve(problem_, solution_);
+    // The static limit is regularised (StepSettings::staticRegularization), so a load the assembly cannot
+    // carry shows as an enormous displacement instead of an unbounded program.
+    if (s.mode == StepMode::Static && result.solved() && solution_.y.size() > 0 &&
+        solution_.y.lpNorm<Eigen::Infinity>() > s.mechanismBound)
+      result.solve.status = SolverStatus::InfeasibleOrUnbounded;
+    if (!result.solved()) break;
+    // A posteriori check of the potential contacts: pairs the criterion left out but that overlap at the
+    // end of the step are added and the step is solved again (ContactSettings::verify).
+    const auto tv = Clock::now();
+    const int added = addMissedContacts(scene, as, result, round < s.contacts.verifyRounds);
+    result.contactSeconds += secondsSince(tv);
+    if (added == 0) break;
+    result.addedContacts += added;
+  }
   const bool solved = result.solved();
   const Eigen::VectorXd& y = solution_.y;
   const Eigen::VectorXd& lambda = solution_.lambda;

@@ -16,6 +16,8 @@
 
 namespace gcd {
 
+struct StepAssembly;
+
 class ContactDynamics {
  public:
   /// @throws InputError if a setting is outside its range.
@@ -36,10 +38,16 @@ class ContactDynamics {
   void setSettings(const StepSettings& settings);
 
  private:
+  int addMissedContacts(const Scene& scene, const StepAssembly& as, StepResult& result, bool add);
+
   StepSettings settings_;
   std::unique_ptr<InteriorPointSolver> solver_;
   PotentialContactFinder finder_;
+  PotentialContactFinder checker_;          ///< overlaps of the moved scene (a posteriori check)
   std::vector<PotentialContact> contacts_;
+  std::vector<PotentialContact> overlaps_;
+  std::vector<long> keys_;
+  Scene moved_;
   QpProblem problem_;
   QpSolution solution_;
 };

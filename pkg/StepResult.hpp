@@ -53,6 +53,9 @@ struct StepResult {
   int looseDiscs = 0;                   ///< discs with no active contact (a direct measure of the
                                         ///< associated rule's dilation, paper 5.1)
   long nonEdgePairs = 0;                ///< potential pairs that are not triangulation edges
+  int addedContacts = 0;                ///< pairs the criterion missed that overlapped after the solve, added
+                                        ///< before solving again (ContactSettings::verifyRounds)
+  double maxOverlap = 0.0;              ///< largest overlap of the new configuration, in mean radii
   double contactSeconds = 0.0;          ///< potential-contact detection
   double assemblySeconds = 0.0;         ///< building the QP
   double stepSeconds = 0.0;             ///< whole step

@@ -54,6 +54,13 @@ struct ContactSettings {
   double minGap = 0.1;
   TriangulationKind triangulation = TriangulationKind::Regular;
   EdgePolicy edges = EdgePolicy::Auto;
+  /// A posteriori check: after a solve the moved scene is searched for overlapping pairs (a triangulation
+  /// of the new centres, and every disc against every wall); a pair overlapping by more than verifyOverlap
+  /// mean radii that is not a potential contact is added and the step solved again, at most verifyRounds
+  /// times (0: no re-solve; the largest overlap is still reported). The criterion above is a heuristic;
+  /// this makes a missed pair cost one more solve instead of a penetration. Ranges >= 0.
+  int verifyRounds = 3;
+  double verifyOverlap = 1e-4;
 };
 
 /// One potential contact. For disc-disc, normal = (x_j - x_i)/|x_j - x_i| points from disc i to disc j; for

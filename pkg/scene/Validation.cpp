@@ -59,6 +59,9 @@ void validateSettings(const StepSettings& s) {
     fail(who, "contacts.absoluteReach", s.contacts.absoluteReach, "[0, inf)");
   if (!(s.contacts.minGap >= 0 && std::isfinite(s.contacts.minGap)))
     fail(who, "contacts.minGap", s.contacts.minGap, "[0, inf)");
+  if (!(s.contacts.verifyRounds >= 0)) fail(who, "contacts.verifyRounds", s.contacts.verifyRounds, "[0, inf)");
+  if (!(s.contacts.verifyOverlap >= 0 && std::isfinite(s.contacts.verifyOverlap)))
+    fail(who, "contacts.verifyOverlap", s.contacts.verifyOverlap, "[0, inf)");
   if (!std::isfinite(s.dilation))
     fail(who, "dilation", s.dilation, "[0, inf) for non-associated sliding, or negative for associated sliding");
   if (!(s.staticRegularization >= 0 && s.staticRegularization <= 1e-2))

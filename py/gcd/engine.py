@@ -29,6 +29,8 @@ SETTINGS = {
     "reachFactor": 2.0,            # potential contacts: safety factor on the relative free-flight motion
     "absoluteReach": 0.5,          # potential contacts: factor on the summed free-flight motion
     "minGap": 0.1,                 # potential contacts: gap always kept, in mean radii
+    "verifyRounds": 3,             # re-solves when pairs missed by the criterion overlap after the step
+    "verifyOverlap": 1e-4,         # overlap (mean radii) of a missed pair that triggers the re-solve
     "triangulation": "regular",    # 'regular' (weighted, r^2) or 'delaunay'
     "edges": "auto",               # every triangulation edge a potential contact: 'auto' (static only), 'always', 'never'
     "stepFraction": 0.99,          # fraction to the boundary per interior-point step
@@ -205,6 +207,9 @@ class ContactDynamicsEngine(wrapper.PyRunner):
         if unknown:
             raise TypeError("ContactDynamicsEngine: unknown attribute(s) %s; allowed: %s"
                             % (", ".join(unknown), ", ".join(sorted(SETTINGS))))
+        if not (isinstance(label, str) and label.isidentifier()):
+            raise ValueError("ContactDynamicsEngine: label %r must be a Python identifier (YADE makes a labelled "
+                             "engine a global variable of that name)" % (label,))
         settings = dict(SETTINGS)
         for k, v in kwargs.items():
             settings[k] = _canonical(k, v)

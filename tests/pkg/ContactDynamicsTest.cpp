@@ -186,5 +186,38 @@ TEST(ContactDynamics, DiagnosticsAreFilled) {
   EXPECT_LT(r.looseDiscs, static_cast<int>(scene.discs.size()) / 2);
 }
 
+// The a posteriori check (ContactSettings::verifyRounds): with a criterion that keeps no pair at all, a disc
+// flying at a resting one and another falling onto the floor would pass through them; the check finds the
+// overlaps of the moved scene, adds the pairs and solves again, so the step ends without penetration and
+// the collision conserves momentum.
+TEST(ContactDynamics, MissedPairsAreFoundAfterTheSolveAndAdded) {
+  Scene scene;
+  scene.discs.push_back(makeDisc(0, Vec2(0.0, 5.0), 0.5, 1.0));
+  scene.discs.push_back(makeDisc(1, Vec2(1.05, 5.0), 0.5, 1.0));
+  scene.discs.push_back(makeDisc(2, Vec2(5.0, 0.6), 0.5, 1.0));
+  scene.discs[0].vel = Vec2(2.0, 0.0);
+  scene.discs[2].vel = Vec2(0.0, -2.0);
+  scene.walls.push_back(makeWall(10, Vec2(0, 0), Vec2(0, 1)));
+  StepSettings s;
+  s.dt = 0.1;
+  s.model = ContactModel::Frictionless;
+  s.contacts.reachFactor = s.contacts.absoluteReach = s.contacts.minGap = 0.0;
+  s.solver.tolerance = 1e-10;
+  s.contacts.verifyRounds = 0;
+  const StepResult blind = ContactDynamics(s).step(scene);
+  ASSERT_TRUE(blind.solved());
+  EXPECT_EQ(blind.addedContacts, 0);
+  EXPECT_GT(blind.maxOverlap, 0.2);  // both pass through
+  s.contacts.verifyRounds = 3;
+  const StepResult r = ContactDynamics(s).step(scene);
+  ASSERT_TRUE(r.solved());
+  EXPECT_EQ(r.addedContacts, 2);
+  EXPECT_LT(r.maxOverlap, 1e-6);
+  const double m = scene.discs[0].mass;
+  EXPECT_NEAR(m * (r.discs[0].vel.x() + r.discs[1].vel.x()), m * 2.0, 1e-8);  // momentum of the pair
+  EXPECT_GT(r.discs[1].vel.x(), 0.5);                                           // the struck disc moves
+  EXPECT_GT(r.discs[2].pos.y(), 0.5 - 1e-8);                                    // stopped by the floor
+}
+
 }  // namespace
 }  // namespace gcd::test

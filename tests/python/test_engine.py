@@ -239,3 +239,5 @@ def test_dilation_selects_non_associated_sliding(O):
     assert all(e["residual"] <= 1e-10 and not e["stalled"] for e in log)
     with pytest.raises(ValueError, match="dilation"):
         gcd.ContactDynamicsEngine(dilation=float("nan"))
+    with pytest.raises(ValueError, match="identifier"):
+        gcd.ContactDynamicsEngine(label="b-1")
