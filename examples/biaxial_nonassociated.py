@@ -59,14 +59,7 @@ TMP = "gcdBiaxialSpecimen"
 
 def parseArgs(argv):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--out", required=True)
-    p.add_argument("--particles", type=int, default=1000)
-    p.add_argument("--mu", type=float, default=math.tan(math.radians(30.0)))
-    p.add_argument("--steps", type=int, default=150)
-    p.add_argument("--strain", type=float, default=0.15)
-    p.add_argument("--sigma3", type=float, default=125.0)
-    p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--compression-steps", type=int, default=120, help="dynamic steps of isotropic compression")
+    biaxial.addArguments(p)
     p.add_argument("--prefix", default="biaxial_nonassoc_", help="prefix of the PNG names")
     p.add_argument("--dilations", type=float, nargs="+", default=[-1.0, 0.01],
                    help="one run per value: < 0 associated (QP), 0 <= nu < mu non-associated (LCP)")

@@ -31,6 +31,11 @@ if(GCD_BUILD_PYTHON)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/biaxial.py
                    --out ${CMAKE_BINARY_DIR}/test-output/biaxial --particles 200 --steps 10 --strain 0.02)
   set_tests_properties(example_biaxial_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
+  add_test(NAME example_biaxial_nonassociated_small
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/biaxial_nonassociated.py
+                   --out ${CMAKE_BINARY_DIR}/test-output/biaxial_nonassociated --particles 150 --steps 10
+                   --strain 0.02 --dilations -1 0.01 0)
+  set_tests_properties(example_biaxial_nonassociated_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
   add_test(NAME example_compare_soft_dem_small
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/compare_soft_dem.py
                    --out ${CMAKE_BINARY_DIR}/test-output/compare --particles 100 --steps 20 --tbar 1.0

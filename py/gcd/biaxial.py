@@ -41,6 +41,20 @@ class Specimen:
         return f[self.top][1] / self.width(O), f[self.right][0] / self.height(O)
 
 
+def addArguments(parser):
+    """The biaxial examples' common options: --out, --particles, --mu, --steps, --strain, --sigma3, --seed,
+    --compression-steps (the paper's 5.2 set-up by default)."""
+    p = parser
+    p.add_argument("--out", required=True)
+    p.add_argument("--particles", type=int, default=1000)
+    p.add_argument("--mu", type=float, default=math.tan(math.radians(30.0)))
+    p.add_argument("--steps", type=int, default=150)
+    p.add_argument("--strain", type=float, default=0.15)
+    p.add_argument("--sigma3", type=float, default=125.0)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--compression-steps", type=int, default=120, help="dynamic steps of isotropic compression")
+
+
 def buildSpecimen(O, particles=1000, sigma3=125.0, rMean=1.0, sizeRatio=2.3, density=1.0, seed=1,
                   compressionSteps=120, verbose=True):
     """Deposits `particles` discs in a square box and compresses them isotropically to sigma3 (frictionless,
