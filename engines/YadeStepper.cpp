@@ -247,6 +247,9 @@ bp::dict YadeStepper::info() const {
   bp::list history;
   for (double r : s.residualHistory) history.append(r);
   d["residualHistory"] = history;
+  bp::list steps;
+  for (double a : s.stepLengths) steps.append(a);
+  d["stepLengths"] = steps;
   d["factorizations"] = s.factorizations;
   d["factorizationSeconds"] = s.factorizationSeconds;
   d["solveSeconds"] = s.solveSeconds;
