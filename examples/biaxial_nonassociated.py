@@ -47,7 +47,7 @@ import time
 import yade
 
 import gcd
-from gcd import biaxial
+from gcd import biaxial, study
 
 import matplotlib
 
@@ -70,10 +70,7 @@ def parseArgs(argv):
                    help="acceptableTolerance of the retries of a failed increment")
     p.add_argument("--max-split", type=int, default=2,
                    help="retries split a failed increment into up to 2**max-split sub-increments")
-    p.add_argument("--max-iterations", type=int, default=None, help="engine maxIterations (default: gcd's)")
-    p.add_argument("--stall-iterations", type=int, default=None, help="engine stallIterations (default: gcd's)")
-    p.add_argument("--acceptable-tolerance", type=float, default=None,
-                   help="engine acceptableTolerance (default: gcd's)")
+    study.addSolverArguments(p)
     p.add_argument("--min-gap", type=float, default=None,
                    help="engine minGap in mean radii (default: gcd's 0.1); in the static limit disc-wall pairs "
                         "are potential contacts only within it")
@@ -163,17 +160,6 @@ def geometry(O, spec, previous=None):
     return max(0.0, wall) / spec.rMean, max(0.0, disc) / spec.rMean, move / spec.rMean, xy
 
 
-def errorText(e):
-    """The gcd message inside YADE's 'PyRunner error' wrapper (the line after ERROR:), else the first line."""
-    text = str(e)
-    lines = [ln.strip() for ln in text.splitlines()]
-    if "ERROR:" in lines:
-        rest = [ln for ln in lines[lines.index("ERROR:") + 1:] if ln]
-        if rest:
-            return rest[0]
-    return lines[0] if lines else repr(e)
-
-
 def attempt(O, spec, label, sigma3):
     """One O.step() of the current increment. Returns (ok, record, message): record is this attempt's
     gcd.stepLog entry (None if the step failed before the solver ran), message the error text."""
@@ -181,7 +167,7 @@ def attempt(O, spec, label, sigma3):
     try:
         O.step()
     except RuntimeError as e:
-        msg = errorText(e)
+        msg = study.stepErrorMessage(e)
         # _run logs the step before raising StepError ('did not converge'); other errors log nothing.
         rec = gcd.stepLog(label)[-1] if "did not converge" in msg and gcd.stepLog(label) else None
         return False, rec, msg
@@ -193,10 +179,9 @@ def shear(O, spec, args, nu, log):
     failed attempt), aborted, wallTime."""
     label = ruleLabel(nu)
     settings = {"static": True, "dilation": nu}
-    for key, val in (("maxIterations", args.max_iterations), ("stallIterations", args.stall_iterations),
-                     ("acceptableTolerance", args.acceptable_tolerance), ("minGap", args.min_gap)):
-        if val is not None:
-            settings[key] = val
+    settings.update(study.solverSettings(args))
+    if args.min_gap is not None:
+        settings["minGap"] = args.min_gap
     engine = gcd.ContactDynamicsEngine(label=label, **settings)
     acceptable = engine.acceptableTolerance
     O.engines = [engine]
@@ -523,10 +508,8 @@ def main(argv):
         "tolerance": tolerance,
         "on_failure": args.on_failure,
         "retry_acceptable": args.retry_acceptable,
-        "engine_settings": {k: v for k, v in (("maxIterations", args.max_iterations),
-                                               ("stallIterations", args.stall_iterations),
-                                               ("acceptableTolerance", args.acceptable_tolerance),
-                                               ("minGap", args.min_gap)) if v is not None},
+        "engine_settings": dict(study.solverSettings(args),
+                                **({"minGap": args.min_gap} if args.min_gap is not None else {})),
         "initial_state_check": checks,
         "initial_states_identical": all(c["identical"] for c in checks),
         "rules": summaries,

@@ -31,6 +31,16 @@ if(GCD_BUILD_PYTHON)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/biaxial.py
                    --out ${CMAKE_BINARY_DIR}/test-output/biaxial --particles 200 --steps 10 --strain 0.02)
   set_tests_properties(example_biaxial_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
+  add_test(NAME example_column_nonassociated_small
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/column_nonassociated.py
+                   --out ${CMAKE_BINARY_DIR}/test-output/column_nonassociated --particles 120 --steps-list 10
+                   --acceptable-tolerance 0.99 --stall-iterations 50)
+  set_tests_properties(example_column_nonassociated_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
+  add_test(NAME example_lube_runout_small
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/lube_runout.py
+                   --out ${CMAKE_BINARY_DIR}/test-output/lube --particles 100 --aspects 1 2 --steps 10
+                   --max-extension 0 --min-width-grains 0 --acceptable-tolerance 0.99 --stall-iterations 50)
+  set_tests_properties(example_lube_runout_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
   add_test(NAME example_biaxial_nonassociated_small
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/biaxial_nonassociated.py
                    --out ${CMAKE_BINARY_DIR}/test-output/biaxial_nonassociated --particles 150 --steps 10

@@ -12,7 +12,7 @@ import yade
 from yade import utils
 
 import gcd
-from gcd import collapse
+from gcd import collapse, study
 
 from scenes import disc, material, snapshot
 
@@ -128,10 +128,14 @@ def test_unconverged_step_raises_and_moves_nothing(O):
     O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), maxIterations=1, acceptableTolerance=1e-6)]
     O.dt = 0.01
     before = snapshot(O)
-    with pytest.raises(RuntimeError, match="did not converge"):
+    with pytest.raises(RuntimeError, match="did not converge") as failure:
         O.step()
+    # The examples read the gcd message out of YADE's wrapper.
+    assert study.stepErrorMessage(failure.value).startswith("gcd step at iter 0 did not converge: status "
+                                                            "'max iterations'")
     assert snapshot(O) == before
     assert gcd.info()["status"] == "max iterations"
+    assert gcd.stepLog()[-1]["status"] == "max iterations"
     assert O.iter == 0
     # The retry runs the engine again (YADE would otherwise skip the PyRunner at the same iteration).
     O.engines[0].maxIterations = 50

@@ -1,0 +1,53 @@
+"""Helpers shared by the comparison examples (examples/*_nonassociated.py, examples/lube_runout.py): the
+engine's solver options on the command line, one recorded step, and the gcd message of a step that failed
+inside YADE."""
+import time
+
+from . import engine
+
+#: Command-line option -> engine attribute, for the solver settings the studies expose.
+SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
+                  ("stall_iterations", "stallIterations", int),
+                  ("max_iterations", "maxIterations", int))
+
+
+def addSolverArguments(parser):
+    """--acceptable-tolerance, --stall-iterations, --max-iterations (default: the engine's)."""
+    for dest, attribute, kind in SOLVER_OPTIONS:
+        parser.add_argument("--" + dest.replace("_", "-"), type=kind, default=None,
+                            help="engine %s (default: gcd's)" % attribute)
+
+
+def solverSettings(args):
+    """The engine keywords of the solver options that were given."""
+    return {attribute: getattr(args, dest) for dest, attribute, _ in SOLVER_OPTIONS
+            if getattr(args, dest) is not None}
+
+
+def stepErrorMessage(exc):
+    """The gcd message of a failed step. YADE wraps the engine's StepError in a RuntimeError ('PyRunner
+    error ... ERROR:' then the message): the first line after ERROR:, else the first line."""
+    lines = [ln.strip() for ln in str(exc).splitlines()]
+    for k, ln in enumerate(lines):
+        if ln.startswith("ERROR:"):
+            rest = [x for x in [ln[len("ERROR:"):].strip()] + lines[k + 1:] if x]
+            if rest:
+                return rest[0]
+    return lines[0] if lines and lines[0] else type(exc).__name__
+
+
+def attemptStep(O, label):
+    """O.step() with the gcd engine `label`. Returns (entry, error, seconds): the step's gcd.stepLog record
+    (None if the step failed before the solver ran), the gcd message if it failed (else None), and the
+    wall time."""
+    iteration = O.iter
+    t0 = time.time()
+    error = None
+    try:
+        O.step()
+    except RuntimeError as e:  # gcd.StepError, wrapped by YADE
+        error = stepErrorMessage(e)
+    seconds = time.time() - t0
+    log = engine.stepLog(label)
+    entry = log[-1] if log and log[-1]["iter"] == iteration else None
+    return entry, error, seconds
