@@ -65,6 +65,7 @@ YadeStepper::YadeStepper(const bp::dict& d) {
     s.model = get<bool>(d, "rolling", true) ? ContactModel::Rolling : ContactModel::RotationsLocked;
   s.contacts.reachFactor = get<double>(d, "reachFactor", s.contacts.reachFactor);
   s.contacts.minGap = get<double>(d, "minGap", s.contacts.minGap);
+  s.maxSplits = get<int>(d, "maxSplits", s.maxSplits);
   s.contacts.verifyRounds = get<int>(d, "verifyRounds", s.contacts.verifyRounds);
   s.contacts.verifyOverlap = get<double>(d, "verifyOverlap", s.contacts.verifyOverlap);
   s.contacts.absoluteReach = get<double>(d, "absoluteReach", s.contacts.absoluteReach);
@@ -264,6 +265,8 @@ bp::dict YadeStepper::info() const {
   d["writeSeconds"] = writeSeconds_;
   d["maxOverlap"] = last_.maxOverlap;
   d["addedContacts"] = last_.addedContacts;
+  d["substeps"] = last_.substeps;
+  d["splitFrom"] = std::string(toString(last_.splitFrom));
   bp::dict wallForces;
   for (size_t w = 0; w < scene_.walls.size() && w < last_.wallForces.size(); ++w)
     wallForces[scene_.walls[w].id] = bp::make_tuple(last_.wallForces[w].x(), last_.wallForces[w].y());

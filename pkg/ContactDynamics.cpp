@@ -88,7 +88,87 @@ int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& a
   return added;
 }
 
+namespace {
+
+bool splittable(SolverStatus status) {
+  return status == SolverStatus::Stalled || status == SolverStatus::MaxIterations ||
+         status == SolverStatus::NumericalError;
+}
+
+}  // namespace
+
+// Advances `work` by dt, in halves (recursively, up to StepSettings::maxSplits levels) where a solve does
+// not converge. `out` is the last (sub)step's result; its solve statistics accumulate in `total`.
+bool ContactDynamics::advance(Scene& work, double dt, int depth, StepResult& out, SolveInfo& total) {
+  settings_.dt = dt;
+  StepResult r = stepOnce(work);
+  total.iterations += r.solve.iterations;
+  total.factorizations += r.solve.factorizations;
+  total.solves += r.solve.solves;
+  total.factorizationSeconds += r.solve.factorizationSeconds;
+  total.solveSeconds += r.solve.solveSeconds;
+  total.analyseSeconds += r.solve.analyseSeconds;
+  if (r.solved()) {
+    apply(r, work);
+    total.residual = std::max(total.residual, r.solve.residual);
+    total.primalResidual = std::max(total.primalResidual, r.solve.primalResidual);
+    total.dualResidual = std::max(total.dualResidual, r.solve.dualResidual);
+    total.complementarity = std::max(total.complementarity, r.solve.complementarity);
+    if (r.solve.status == SolverStatus::AlmostSolved) total.status = SolverStatus::AlmostSolved;
+    total.stalled = total.stalled || r.solve.stalled;
+    ++out.substeps;
+    const int substeps = out.substeps;
+    out = std::move(r);
+    out.substeps = substeps;
+    return true;
+  }
+  if (depth >= settings_.maxSplits || !splittable(r.solve.status)) {
+    const int substeps = out.substeps;
+    out = std::move(r);
+    out.substeps = substeps;
+    return false;
+  }
+  return advance(work, 0.5 * dt, depth + 1, out, total) && advance(work, 0.5 * dt, depth + 1, out, total);
+}
+
 StepResult ContactDynamics::step(const Scene& scene) {
+  const auto t0 = Clock::now();
+  StepResult first = stepOnce(scene);
+  if (first.solved() || settings_.maxSplits == 0 || !splittable(first.solve.status)) return first;
+  // The step did not converge: take it in two halves (each split again if needed), on a copy of the scene.
+  const double dt = settings_.dt;
+  struct RestoreDt {
+    StepSettings& s;
+    double dt;
+    ~RestoreDt() { s.dt = dt; }
+  } restore{settings_, dt};
+  Scene work = scene;
+  SolveInfo total = first.solve;
+  total.status = SolverStatus::Solved;
+  total.residual = total.primalResidual = total.dualResidual = total.complementarity = 0.0;
+  total.stalled = false;
+  StepResult out;
+  out.substeps = 0;
+  const bool ok = advance(work, 0.5 * dt, 1, out, total) && advance(work, 0.5 * dt, 1, out, total);
+  if (!ok) {  // report the substep that failed; nothing to apply
+    out.discs.clear();
+    out.solve.iterations = total.iterations;
+    out.solve.factorizations = total.factorizations;
+    out.stepSeconds = secondsSince(t0);
+    return out;
+  }
+  total.residualHistory = out.solve.residualHistory;
+  total.stepLengths = out.solve.stepLengths;
+  total.factorNnz = out.solve.factorNnz;
+  total.rows = out.solve.rows;
+  total.unknowns = out.solve.unknowns;
+  out.solve = total;
+  out.splitFrom = first.solve.status;
+  out.stepSeconds = secondsSince(t0);
+  return out;
+}
+
+StepResult ContactDynamics::stepOnce(const Scene& scene) {
   const auto t0 = Clock::now();
   const StepSettings& s = settings_;
   validateScene(scene);

@@ -26,7 +26,10 @@ class ContactDynamics {
   /// Computes one step from `scene`, which is not modified.
   /// @throws InputError for bad input (naming the disc or wall, the parameter and its range).
   /// A solve that does not converge is not an exception: see result.solve.status; result.discs is then
-  /// empty and nothing should be applied.
+  /// empty and nothing should be applied. Before giving up, a step whose solve stalls or runs out of
+  /// iterations is taken in two halves, each split again if needed (StepSettings::maxSplits); the result
+  /// is then that of the last substep (state, contacts, forces) with the solve statistics summed
+  /// (iterations, factorisations, times; residual and status the worst accepted) and result.substeps set.
   StepResult step(const Scene& scene);
 
   /// Writes a solved result's new state into `scene` (positions, angles, velocities, wall points and velocities).
@@ -38,6 +41,8 @@ class ContactDynamics {
   void setSettings(const StepSettings& settings);
 
  private:
+  StepResult stepOnce(const Scene& scene);
+  bool advance(Scene& work, double dt, int depth, StepResult& out, SolveInfo& total);
   int addMissedContacts(const Scene& scene, const StepAssembly& as, StepResult& result, bool add);
 
   StepSettings settings_;

@@ -53,6 +53,9 @@ struct StepResult {
   int looseDiscs = 0;                   ///< discs with no active contact (a direct measure of the
                                         ///< associated rule's dilation, paper 5.1)
   long nonEdgePairs = 0;                ///< potential pairs that are not triangulation edges
+  int substeps = 1;                     ///< 1, or the number of substeps the step was split into
+  /// When substeps > 1: the status of the whole step's solve that made it split.
+  SolverStatus splitFrom = SolverStatus::Solved;
   int addedContacts = 0;                ///< pairs the criterion missed that overlapped after the solve, added
                                         ///< before solving again (ContactSettings::verifyRounds)
   double maxOverlap = 0.0;              ///< largest overlap of the new configuration, in mean radii

@@ -47,6 +47,11 @@ struct StepSettings {
   /// mechanism (a load the assembly cannot carry, held only by the regularisation), reported as
   /// InfeasibleOrUnbounded. Range (0, inf).
   double mechanismBound = 10.0;
+  /// A step whose solve stalls or runs out of iterations (status Stalled, MaxIterations, NumericalError) is
+  /// retried as two half steps (half the time step, or half the increment in the static limit), each split
+  /// again up to this many levels (2: at most 4 substeps). Smaller steps are better conditioned (M-bar
+  /// grows as 1/dt^2). 0: no retry. Range [0, 10].
+  int maxSplits = 2;
 };
 
 }  // namespace gcd

@@ -67,6 +67,7 @@ void validateSettings(const StepSettings& s) {
   if (!(s.staticRegularization >= 0 && s.staticRegularization <= 1e-2))
     fail(who, "staticRegularization", s.staticRegularization, "[0, 1e-2]");
   if (!(s.mechanismBound > 0)) fail(who, "mechanismBound", s.mechanismBound, "(0, inf)");
+  if (!(s.maxSplits >= 0 && s.maxSplits <= 10)) fail(who, "maxSplits", s.maxSplits, "[0, 10]");
   validate(s.solver);
 }
 

@@ -20,6 +20,7 @@ SETTINGS = {
     "acceptableTolerance": 1e-4,   # a stalled solve below this is "almost solved" and accepted
     "maxIterations": 50,           # interior-point iterations per step
     "stallIterations": 10,         # stop when the best residual has not halved in this many iterations
+    "maxSplits": 2,                # a step that does not converge is retried in halves, this many levels
     "static": False,               # static limit dt -> infinity (eq. 35): O.dt is a pseudo-time increment
     "staticRegularization": 1e-3,  # static limit: small inertia on the discs (scaled), see README
     "mechanismBound": 10.0,        # static limit: a disc moving more mean radii than this is a mechanism
@@ -94,7 +95,8 @@ def _run(label, key):
         raise
     d = s.stepper.info()
     s.log.append({"iter": O.iter, "time": O.time, "status": d["status"], "stalled": d["stalled"],
-                  "iterations": d["iterations"], "residual": d["residual"], "looseDiscs": d.get("looseDiscs")})
+                  "iterations": d["iterations"], "residual": d["residual"], "looseDiscs": d.get("looseDiscs"),
+                  "substeps": d.get("substeps", 1)})
     if not solved:
         s.lastIter = None
         _rearm(O, label)

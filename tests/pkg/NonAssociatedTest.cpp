@@ -263,6 +263,44 @@ TEST(NonAssociated, StallRuleReturnsTheBestIterateWithItsStatus) {
   EXPECT_TRUE(f.discs.empty());
 }
 
+// A step whose LCP stalls above the acceptable tolerance is taken in two halves (StepSettings::maxSplits):
+// the result is exactly that of two half steps, with the statistics of all three solves.
+TEST(NonAssociated, StalledStepIsTakenInHalves) {
+  const Scene scene = randomPacking(300, 4, 3.0);
+  StepSettings s;
+  s.dt = 0.08;
+  s.gravity = Vec2(0, -9.81);
+  s.dilation = 0.01;
+  s.maxSplits = 0;
+  const StepResult whole = ContactDynamics(s).step(scene);
+  ASSERT_EQ(whole.solve.status, SolverStatus::Stalled) << "the scene no longer stalls: pick another";
+  EXPECT_FALSE(whole.solved());
+
+  s.maxSplits = 2;
+  const StepResult split = ContactDynamics(s).step(scene);
+  ASSERT_TRUE(split.solved()) << toString(split.solve.status);
+  EXPECT_EQ(split.substeps, 2);
+  EXPECT_EQ(split.splitFrom, SolverStatus::Stalled);
+  EXPECT_LE(split.solve.residual, s.solver.acceptableTolerance);
+
+  StepSettings h = s;
+  h.dt = 0.5 * s.dt;
+  h.maxSplits = 0;
+  ContactDynamics halves(h);
+  Scene work = scene;
+  const StepResult first = halves.step(work);
+  ASSERT_TRUE(first.solved());
+  ContactDynamics::apply(first, work);
+  const StepResult second = halves.step(work);
+  ASSERT_TRUE(second.solved());
+  for (size_t i = 0; i < scene.discs.size(); ++i) {
+    EXPECT_EQ(split.discs[i].pos, second.discs[i].pos) << "disc " << i;
+    EXPECT_EQ(split.discs[i].vel, second.discs[i].vel) << "disc " << i;
+  }
+  EXPECT_EQ(split.solve.iterations, whole.solve.iterations + first.solve.iterations + second.solve.iterations);
+  EXPECT_EQ(split.solve.residual, std::max(first.solve.residual, second.solve.residual));
+}
+
 TEST(NonAssociated, NonFiniteDilationIsRejectedWithAReason) {
   StepSettings s;
   s.dt = 0.1;
