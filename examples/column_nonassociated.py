@@ -14,10 +14,11 @@ fraction of discs touching nothing (looseDiscs / discs: the associated rule's di
 wall time. A step that does not converge (gcd.StepError) is recorded with its message and ends that run; the
 study goes on with the next one.
 
-The engine's acceptance of stalled solves is `--acceptable-tolerance` (engine default 1e-4). With the defaults the
-LCP stalls above it on the first step of the 1,500-disc column (residuals 1e-4 - 1e-3) and every LCP run stops
-there; with 1e-2 the runs stop after 2-43 steps. The paper (4.5, Fig. 9) keeps whatever the LCP reached after 50
-iterations: `--acceptable-tolerance 0.99 --stall-iterations 50` is that reading (the figures in docs/figures).
+The engine's acceptance of stalled solves is `--acceptable-tolerance` (engine default 1e-4), after which it
+retries a step in halves (`maxSplits`, 2 levels). With the defaults the LCP still stalls above it on the 1,500-disc
+column: on the first step of the 25- and 50-step runs (residuals 3e-4 - 1e-3), at step 7 of 100 and 43 of 200, and
+that run stops there. The paper (4.5, Fig. 9) keeps whatever the LCP reached after 50 iterations:
+`--acceptable-tolerance 0.99 --stall-iterations 50` is that reading (the figures in docs/figures).
 
 Writes to DIR (names prefixed by --prefix):
   fig7_snapshots.png   both rules side by side at t-bar = 0, 1, 2, 3, 4 (the --snapshot-steps run), Fig. 7
