@@ -30,7 +30,7 @@ struct StepSettings {
   Vec2 gravity{0.0, 0.0};
   /// Dilation coefficient nu of non-associated sliding (paper 4, eq. 39): forces bounded by mu, flow
   /// dilating by min(nu, mu). Negative (default): associated, nu = mu, the QP. [0, mu): the LCP in the force
-  /// form (QpProblem.hpp), solved by the same interior-point loop with an unsymmetric (UMFPACK)
+  /// form (QpProblem.hpp), solved by the same interior-point loop with an unsymmetric (KLU)
   /// factorisation; nu = 0 is the classical frictional contact problem (Coulomb friction, no dilation).
   double dilation = -1.0;
   ContactSettings contacts;

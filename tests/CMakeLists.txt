@@ -9,6 +9,7 @@ add_executable(gcd_core_tests
   pkg/contact/PotentialContactsTest.cpp
   pkg/scene/ValidationTest.cpp
   pkg/solver/InteriorPointSolverTest.cpp
+  pkg/solver/LinearSolverTest.cpp
   pkg/util/PackingTest.cpp
 )
 target_include_directories(gcd_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/pkg)

@@ -59,7 +59,7 @@ class InteriorPointSolver {
 
   SolverSettings settings_;
   std::unique_ptr<LinearSolver> symmetric_;  ///< Cholesky of the QP's K (CHOLMOD, or dense)
-  std::unique_ptr<LinearSolver> lu_;         ///< LU of the LCP's unsymmetric K (UMFPACK, or dense), on demand
+  std::unique_ptr<LinearSolver> lu_;         ///< LU of the LCP's unsymmetric K (KLU, or dense), on demand
   LinearSolver* linear_ = nullptr;           ///< the one of the analysed pattern
 
   // Pattern of K and where each block's local upper-triangle entries land in kValues_.

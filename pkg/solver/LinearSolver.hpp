@@ -33,7 +33,7 @@ class LinearSolver {
 
 /// Supernodal/simplicial sparse Cholesky from SuiteSparse CHOLMOD (AMD/METIS ordering, chosen by CHOLMOD).
 std::unique_ptr<LinearSolver> makeCholmodSolver();
-/// Sparse LU from SuiteSparse UMFPACK, for the unsymmetric systems of non-associated sliding (whole pattern).
+/// Sparse LU from SuiteSparse UMFPACK (symmetric strategy): an alternative to KLU behind the same seam.
 std::unique_ptr<LinearSolver> makeUmfpackSolver();
 /// Sparse LU from SuiteSparse KLU (AMD ordering, partial pivoting): the default for the unsymmetric systems.
 std::unique_ptr<LinearSolver> makeKluSolver();
