@@ -17,8 +17,9 @@ study goes on with the next one.
 The engine's acceptance of stalled solves is `--acceptable-tolerance` (engine default 1e-4), after which it
 retries a step in halves (`maxSplits`, 2 levels). With the defaults the LCP still stalls above it on the 1,500-disc
 column: on the first step of the 25- and 50-step runs (residuals 3e-4 - 1e-3), at step 7 of 100 and 43 of 200, and
-that run stops there. The paper (4.5, Fig. 9) keeps whatever the LCP reached after 50 iterations:
-`--acceptable-tolerance 0.99 --stall-iterations 50` is that reading (the figures in docs/figures).
+that run stops there. With `--acceptable-tolerance 1e-2` every run completes (the figures in docs/figures).
+The paper (4.5, Fig. 9) keeps whatever the LCP reached after 50 iterations:
+`--acceptable-tolerance 0.99 --stall-iterations 50` is that reading.
 
 Writes to DIR (names prefixed by --prefix):
   fig7_snapshots.png   both rules side by side at t-bar = 0, 1, 2, 3, 4 (the --snapshot-steps run), Fig. 7
