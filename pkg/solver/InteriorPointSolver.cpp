@@ -29,6 +29,9 @@ double secondsSince(Clock::time_point t0) {
 }
 
 constexpr int kRefinementSteps = 6;  // at most, per direction; usually 0-2
+// Refinement stops early when a correction no longer shrinks the residual by this factor (it stagnates
+// once the factorisation's accuracy is exhausted, as in a stalled LCP solve).
+constexpr double kRefinementStagnation = 0.9;
 constexpr double kStallStep = 1e-8;
 constexpr double kLoadFloor = 1e-6;
 constexpr double kDivergenceJump = 1e3;
@@ -239,12 +242,15 @@ void InteriorPointSolver::newtonDirection(const QpProblem& pb) {
   r1_ = -rd_;
   r2_ = rc_.cwiseQuotient(l) - rp_;
   solveReduced(pb, r1_, r2_, dy_, dl_);
+  double previous = std::numeric_limits<double>::infinity();
   for (int k = 0; k < kRefinementSteps; ++k) {
     e1_ = r1_ - pb.H.cwiseProduct(dy_);
     pb.multiplyTransposeAdd(-dl_, e1_);
     pb.multiply(dy_, ay_);
     e2_ = r2_ - ay_ + s.cwiseQuotient(l).cwiseProduct(dl_);
-    if (std::max(infNorm(e1_) / dualScale_, infNorm(e2_)) <= refinementTarget_) break;
+    const double error = std::max(infNorm(e1_) / dualScale_, infNorm(e2_));
+    if (error <= refinementTarget_ || error > kRefinementStagnation * previous) break;
+    previous = error;
     solveReduced(pb, e1_, e2_, cy_, cl_);
     dy_ += cy_;
     dl_ += cl_;
@@ -293,6 +299,7 @@ void InteriorPointSolver::newtonDirectionForce(const QpProblem& pb) {
   kr2_ = -rk_;
   pb.flowAdd(mv_, kr2_);
   solveReducedForce(pb, r1_, kr2_, dy_, dsig_);
+  double previous = std::numeric_limits<double>::infinity();
   for (int it = 0; it < kRefinementSteps; ++it) {
     e1_ = r1_ - pb.H.cwiseProduct(dy_);
     pb.kinematicsTransposeAdd(-dsig_, e1_);
@@ -304,7 +311,9 @@ void InteriorPointSolver::newtonDirectionForce(const QpProblem& pb) {
       for (int i = 0; i < k; ++i)
         for (int j = 0; j < k; ++j) ke2_[k0 + i] += w[i * k + j] * dsig_[k0 + j];
     }
-    if (std::max(infNorm(e1_) / dualScale_, infNorm(ke2_)) <= refinementTarget_) break;
+    const double error = std::max(infNorm(e1_) / dualScale_, infNorm(ke2_));
+    if (error <= refinementTarget_ || error > kRefinementStagnation * previous) break;
+    previous = error;
     solveReducedForce(pb, e1_, ke2_, cy_, csig_);
     dy_ += cy_;
     dsig_ += csig_;
