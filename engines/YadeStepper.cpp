@@ -233,6 +233,16 @@ bool YadeStepper::step(const bp::object& O) {
   return true;
 }
 
+namespace {
+
+bp::list toList(const std::vector<double>& values) {
+  bp::list out;
+  for (double v : values) out.append(v);
+  return out;
+}
+
+}  // namespace
+
 bp::dict YadeStepper::info() const {
   bp::dict d;
   if (!hasResult_) return d;
@@ -245,12 +255,8 @@ bp::dict YadeStepper::info() const {
   d["primalResidual"] = s.primalResidual;
   d["dualResidual"] = s.dualResidual;
   d["complementarity"] = s.complementarity;
-  bp::list history;
-  for (double r : s.residualHistory) history.append(r);
-  d["residualHistory"] = history;
-  bp::list steps;
-  for (double a : s.stepLengths) steps.append(a);
-  d["stepLengths"] = steps;
+  d["residualHistory"] = toList(s.residualHistory);
+  d["stepLengths"] = toList(s.stepLengths);
   d["factorizations"] = s.factorizations;
   d["factorizationSeconds"] = s.factorizationSeconds;
   d["solveSeconds"] = s.solveSeconds;

@@ -12,14 +12,11 @@ configuration (PNG) and summary.json. --particles 26000 runs the paper's large s
 import argparse
 import csv
 import json
-import math
 import os
 import sys
-import time
 
 import yade
 
-import gcd
 from gcd import biaxial
 
 import matplotlib
@@ -56,12 +53,8 @@ def main(argv):
     args = parseArgs(argv)
     os.makedirs(args.out, exist_ok=True)
     O = yade.wrapper.Omega()
-    t0 = time.time()
-    spec = biaxial.buildSpecimen(O, particles=args.particles, sigma3=args.sigma3, seed=args.seed,
-                                 compressionSteps=args.compression_steps)
-    prep = time.time() - t0
-    O.materials[spec.material].frictionAngle = math.atan(args.mu)
-    W0, H0 = spec.width(O), spec.height(O)
+    spec, prep = biaxial.specimenFromArguments(O, args)
+    W0 = spec.width(O)
     porosity0 = spec.porosity(O)
     # Colour by initial column, to see the deformation field (Fig. 12).
     xs = [O.bodies[i].state.pos[0] for i in spec.discs]

@@ -465,11 +465,7 @@ def main(argv):
     args = parseArgs(argv)
     os.makedirs(args.out, exist_ok=True)
     O = yade.wrapper.Omega()
-    t0 = time.time()
-    spec = biaxial.buildSpecimen(O, particles=args.particles, sigma3=args.sigma3, seed=args.seed,
-                                 compressionSteps=args.compression_steps)
-    O.materials[spec.material].frictionAngle = math.atan(args.mu)
-    prep = time.time() - t0
+    spec, prep = biaxial.specimenFromArguments(O, args)
     porosity0 = spec.porosity(O)
     reference = fingerprint(O)
     O.saveTmp(TMP)

@@ -98,8 +98,10 @@ bool splittable(SolverStatus status) {
 }  // namespace
 
 // Advances `work` by dt, in halves (recursively, up to StepSettings::maxSplits levels) where a solve does
-// not converge. `out` is the last (sub)step's result; its solve statistics accumulate in `total`.
-bool ContactDynamics::advance(Scene& work, double dt, int depth, StepResult& out, SolveInfo& total) {
+// not converge. `out` is the last (sub)step's result; its solve statistics accumulate in `total`, the
+// accepted substeps in `substeps`.
+bool ContactDynamics::advance(Scene& work, double dt, int depth, StepResult& out, SolveInfo& total,
+                              int& substeps) {
   settings_.dt = dt;
   StepResult r = stepOnce(work);
   total.iterations += r.solve.iterations;
@@ -116,19 +118,16 @@ bool ContactDynamics::advance(Scene& work, double dt, int depth, StepResult& out
     total.complementarity = std::max(total.complementarity, r.solve.complementarity);
     if (r.solve.status == SolverStatus::AlmostSolved) total.status = SolverStatus::AlmostSolved;
     total.stalled = total.stalled || r.solve.stalled;
-    ++out.substeps;
-    const int substeps = out.substeps;
+    ++substeps;
     out = std::move(r);
-    out.substeps = substeps;
     return true;
   }
   if (depth >= settings_.maxSplits || !splittable(r.solve.status)) {
-    const int substeps = out.substeps;
     out = std::move(r);
-    out.substeps = substeps;
     return false;
   }
-  return advance(work, 0.5 * dt, depth + 1, out, total) && advance(work, 0.5 * dt, depth + 1, out, total);
+  return advance(work, 0.5 * dt, depth + 1, out, total, substeps) &&
+         advance(work, 0.5 * dt, depth + 1, out, total, substeps);
 }
 
 StepResult ContactDynamics::step(const Scene& scene) {
@@ -148,10 +147,11 @@ StepResult ContactDynamics::step(const Scene& scene) {
   total.residual = total.primalResidual = total.dualResidual = total.complementarity = 0.0;
   total.stalled = false;
   StepResult out;
-  out.substeps = 0;
-  const bool ok = advance(work, 0.5 * dt, 1, out, total) && advance(work, 0.5 * dt, 1, out, total);
-  if (!ok) {  // report the substep that failed; nothing to apply
-    out.discs.clear();
+  int substeps = 0;
+  const bool ok =
+      advance(work, 0.5 * dt, 1, out, total, substeps) && advance(work, 0.5 * dt, 1, out, total, substeps);
+  out.substeps = substeps;
+  if (!ok) {  // report the substep that failed (its discs are empty: nothing to apply)
     out.solve.iterations = total.iterations;
     out.solve.factorizations = total.factorizations;
     out.stepSeconds = secondsSince(t0);

@@ -42,7 +42,7 @@ class ContactDynamics {
 
  private:
   StepResult stepOnce(const Scene& scene);
-  bool advance(Scene& work, double dt, int depth, StepResult& out, SolveInfo& total);
+  bool advance(Scene& work, double dt, int depth, StepResult& out, SolveInfo& total, int& substeps);
   int addMissedContacts(const Scene& scene, const StepAssembly& as, StepResult& result, bool add);
 
   StepSettings settings_;

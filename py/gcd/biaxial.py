@@ -8,13 +8,11 @@ static limit (eq. 35): each step is a pseudo-time increment of the top platen.
 import math
 import time
 
-import numpy
-
 import yade
 from yade import utils
 
 from .collapse import appendDiscs, radiusRange
-from .engine import ContactDynamicsEngine, info, setPlatenForce, wallForces
+from .engine import ContactDynamicsEngine, setPlatenForce, wallForces
 from . import softdem
 
 
@@ -53,6 +51,16 @@ def addArguments(parser):
     p.add_argument("--sigma3", type=float, default=125.0)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--compression-steps", type=int, default=120, help="dynamic steps of isotropic compression")
+
+
+def specimenFromArguments(O, args):
+    """The specimen of addArguments' options, built and compressed (buildSpecimen), with the grains' friction
+    set to args.mu for the shear. Returns (Specimen, preparation wall time in seconds)."""
+    t0 = time.time()
+    spec = buildSpecimen(O, particles=args.particles, sigma3=args.sigma3, seed=args.seed,
+                         compressionSteps=args.compression_steps)
+    O.materials[spec.material].frictionAngle = math.atan(args.mu)
+    return spec, time.time() - t0
 
 
 def buildSpecimen(O, particles=1000, sigma3=125.0, rMean=1.0, sizeRatio=2.3, density=1.0, seed=1,

@@ -13,12 +13,19 @@
 namespace gcd::test {
 namespace {
 
-// nu = mu through the force form (Psi = Phi, LU, the other complementarity pairs) is the associated QP.
-TEST(NonAssociated, ForceFormWithNuEqualMuReproducesTheQp) {
-  const Scene scene = randomPacking(300, 4, 1.0);
+// The dynamic step on the 300-disc packings of these tests (dt = 0.08 s, gravity), with dilation nu.
+StepSettings packingStep(double nu) {
   StepSettings s;
   s.dt = 0.08;
   s.gravity = Vec2(0, -9.81);
+  s.dilation = nu;
+  return s;
+}
+
+// nu = mu through the force form (Psi = Phi, LU, the other complementarity pairs) is the associated QP.
+TEST(NonAssociated, ForceFormWithNuEqualMuReproducesTheQp) {
+  const Scene scene = randomPacking(300, 4, 1.0);
+  StepSettings s = packingStep(-1.0);
   PotentialContactFinder finder;
   std::vector<PotentialContact> contacts;
   finder.find(scene, stepReach(scene, s), TriangulationKind::Regular, contacts);
@@ -202,10 +209,7 @@ class PackingFlowRule : public ::testing::TestWithParam<double> {};
 
 TEST_P(PackingFlowRule, SatisfiesEquilibriumConeAndTheFlowRule) {
   const Scene scene = randomPacking(300, 6, 1.0);
-  StepSettings s;
-  s.dt = 0.08;
-  s.gravity = Vec2(0, -9.81);
-  s.dilation = GetParam();
+  StepSettings s = packingStep(GetParam());
   s.solver.tolerance = 1e-9;
   ContactDynamics dyn(s);
   const StepResult r = dyn.step(scene);
@@ -240,10 +244,7 @@ INSTANTIATE_TEST_SUITE_P(Dilation, PackingFlowRule, ::testing::Values(0.0, 0.05)
 // the step leaves no state behind.
 TEST(NonAssociated, StallRuleReturnsTheBestIterateWithItsStatus) {
   const Scene scene = randomPacking(300, 6, 1.0);
-  StepSettings s;
-  s.dt = 0.08;
-  s.gravity = Vec2(0, -9.81);
-  s.dilation = 0.0;
+  StepSettings s = packingStep(0.0);
   s.solver.tolerance = 1e-15;
   s.solver.stallIterations = 4;
   const StepResult r = ContactDynamics(s).step(scene);
@@ -267,10 +268,7 @@ TEST(NonAssociated, StallRuleReturnsTheBestIterateWithItsStatus) {
 // the result is exactly that of two half steps, with the statistics of all three solves.
 TEST(NonAssociated, StalledStepIsTakenInHalves) {
   const Scene scene = randomPacking(300, 4, 3.0);
-  StepSettings s;
-  s.dt = 0.08;
-  s.gravity = Vec2(0, -9.81);
-  s.dilation = 0.01;
+  StepSettings s = packingStep(0.01);
   s.maxSplits = 0;
   const StepResult whole = ContactDynamics(s).step(scene);
   ASSERT_EQ(whole.solve.status, SolverStatus::Stalled) << "the scene no longer stalls: pick another";

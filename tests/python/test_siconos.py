@@ -11,7 +11,6 @@ only ~1e-5 (measured); at 1e-13 the two agree to ~5e-10.
 """
 import math
 
-import numpy as np
 import pytest
 from yade import utils
 
