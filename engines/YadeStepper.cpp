@@ -382,6 +382,9 @@ void common(const Result& r, bp::dict& d) {
   d["assemblySeconds"] = r.assemblySeconds;
   d["stepSeconds"] = r.stepSeconds;
   d["maxOverlap"] = r.maxOverlap;
+  d["flowRuleResidual"] = r.flowRuleResidual;
+  d["penetration"] = r.penetration;
+  d["coneResidual"] = r.coneResidual;
   d["addedContacts"] = r.addedContacts;
   d["substeps"] = r.substeps;
   d["splitFrom"] = std::string(toString(r.splitFrom));

@@ -5,6 +5,7 @@
 #include "InputError.hpp"
 #include "StepDriver.hpp"
 #include "contact/MissedContacts.hpp"
+#include "FlowRuleCheck.hpp"
 #include "solver/ProblemIO.hpp"
 #include "util/Clock.hpp"
 
@@ -164,6 +165,7 @@ StepResult ContactDynamics::stepOnce(const Scene& scene) {
   }
 
   if (solved) {
+    checkFlowRule(s.dilation, result);
     std::vector<char> touched(scene.discs.size(), 0);
     for (const ContactResult& c : result.contacts)
       if (c.state != ContactState::Open) {

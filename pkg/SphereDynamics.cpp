@@ -4,6 +4,7 @@
 #include "StepDriver.hpp"
 #include "contact/MissedContacts.hpp"
 #include "scene/Validation.hpp"
+#include "FlowRuleCheck.hpp"
 #include "solver/ProblemIO.hpp"
 
 #include <algorithm>
@@ -151,6 +152,7 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene) {
   }
 
   if (solved) {
+    checkFlowRule(s.dilation, result);
     std::vector<char> touched(scene.spheres.size(), 0);
     for (const SphereContactResult& c : result.contacts)
       if (c.state != ContactState::Open) {

@@ -51,6 +51,9 @@ struct SphereStepResult {
   SolverStatus splitFrom = SolverStatus::Solved;  ///< when substeps > 1: the status that made it split
   int addedContacts = 0;                      ///< pairs the criterion missed, added by the a posteriori check
   double maxOverlap = 0.0;                    ///< largest overlap of the new configuration, in mean radii
+  double flowRuleResidual = 0.0;              ///< the sliding rule checked per contact, as StepResult's
+  double penetration = 0.0;
+  double coneResidual = 0.0;
   double contactSeconds = 0.0;
   double assemblySeconds = 0.0;
   double stepSeconds = 0.0;

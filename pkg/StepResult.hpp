@@ -59,6 +59,17 @@ struct StepResult {
   int addedContacts = 0;                ///< pairs the criterion missed that overlapped after the solve, added
                                         ///< before solving again (ContactSettings::verifyRounds)
   double maxOverlap = 0.0;              ///< largest overlap of the new configuration, in mean radii
+  /// The sliding rule checked contact by contact on the step's answer (docs/formulation.md, "Checking a
+  /// step"), nu = min(dilation, mu) (mu when associated), gap' = g0 - closing the gap after the step:
+  /// flowRuleResidual, in mean radii weighted by the forces relative to the largest normal force p_max, the
+  /// largest (p / p_max) |gap' - nu |slip|| + ((mu p - |q|) / p_max) |slip| (a gap under a normal force, a
+  /// slip inside the cone: at the most loaded contact it is the gap error itself); penetration, in mean
+  /// radii, the largest nu |slip| - gap' > 0 of any contact (admissibility); coneResidual the largest
+  /// |q| - mu p > 0 relative to p_max. All three vanish at an exact solution; a solved
+  /// step has them at the level of the tolerance, an AlmostSolved one shows what was accepted.
+  double flowRuleResidual = 0.0;
+  double penetration = 0.0;
+  double coneResidual = 0.0;
   double contactSeconds = 0.0;          ///< potential-contact detection
   double assemblySeconds = 0.0;         ///< building the QP
   double stepSeconds = 0.0;             ///< whole step

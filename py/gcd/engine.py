@@ -77,7 +77,9 @@ def _run(label, key):
     s.log.append({"iter": O.iter, "time": O.time, "status": d["status"], "stalled": d["stalled"],
                   "iterations": d["iterations"], "residual": d["residual"], "looseGrains": d.get("looseGrains"),
                   "looseDiscs": d.get("looseGrains"),
-                  "substeps": d.get("substeps", 1)})
+                  "substeps": d.get("substeps", 1), "flowRuleResidual": d.get("flowRuleResidual"),
+                  "penetration": d.get("penetration"), "coneResidual": d.get("coneResidual"),
+                  "seconds": d.get("stepSeconds")})
     if not solved:
         s.lastIter = None
         _rearm(O, label)
@@ -142,7 +144,12 @@ def stepLog(label=_LABEL):
     """One record per step the engine `label` attempted since its session began (a new session starts when
     its settings change or O.iter jumps, e.g. after O.load): iter, time, status ('solved', 'almost solved',
     'stalled', ...), stalled (the solve ended on the stall rule), iterations, final residual, looseGrains (discs
-    or spheres touching nothing; also as looseDiscs), substeps."""
+    or spheres touching nothing; also as looseDiscs), substeps, seconds (the step's wall time), and the sliding
+    rule checked contact by contact on the answer (None for a step that did not solve; of the last substep
+    when split): flowRuleResidual (mean radii, weighted by the forces over the largest normal force p_max: the
+    largest (p/p_max)|gap' - nu |slip|| + ((mu p - |q|)/p_max)|slip|), penetration (mean radii: the largest nu |slip| - gap' > 0 of any contact) and
+    coneResidual (the largest |q| - mu p > 0 over the largest normal force); nu = min(dilation, mu), mu when
+    associated."""
     s = _sessions.get(label)
     return list(s.log) if s is not None else []
 

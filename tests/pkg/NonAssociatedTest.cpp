@@ -2,6 +2,7 @@
 // loop with an unsymmetric factorisation (KLU). nu = 0 is Coulomb friction without dilation.
 #include "TestScenes.hpp"
 
+#include "FlowRuleCheck.hpp"
 #include "InputError.hpp"
 #include "assembly/StepAssembler.hpp"
 #include "solver/InteriorPointSolver.hpp"
@@ -167,6 +168,30 @@ TEST(NonAssociated, AssociatedInclineLiftsOffWhereZeroDilationDoesNot) {
   EXPECT_NEAR(coulomb.discs[0].pos.y(), 0.25, 1e-10);
 }
 
+// The per-contact check (FlowRuleCheck.hpp) measures the rule it is given: the associated answer is exact
+// for nu = mu and, read as Coulomb's nu = 0, misses by exactly the mu |slip| its sliding contact dilates.
+TEST(NonAssociated, FlowRuleCheckMeasuresTheDilationOfTheRuleNotSolved) {
+  const double mu = TiltedBlock::mu;
+  TiltedBlock block(40.0 * kPi / 180.0);
+  StepResult assoc = ContactDynamics(block.settings).step(block.scene);
+  ASSERT_TRUE(assoc.solved());
+  const ContactResult& c = assoc.contacts[0];
+  ASSERT_EQ(c.state, ContactState::Sliding);
+  EXPECT_LT(assoc.flowRuleResidual, 1e-6);
+  EXPECT_LT(assoc.penetration, 1e-6);
+  assoc.flowRuleResidual = assoc.penetration = assoc.coneResidual = 0.0;
+  checkFlowRule(0.0, assoc);
+  EXPECT_NEAR(assoc.flowRuleResidual, mu * std::abs(c.slip) / assoc.lengthScale, 1e-6);
+  EXPECT_GT(assoc.flowRuleResidual, 1e-3);
+  EXPECT_LT(assoc.penetration, 1e-9);  // lifted off: admissible for nu = 0, just not its flow
+  // Closing 1 % of a mean radius more than the gap and the dilation allow is a penetration of 0.01.
+  assoc.contacts[0].closing = c.gap - mu * std::abs(c.slip) + 0.01 * assoc.lengthScale;
+  assoc.flowRuleResidual = assoc.penetration = 0.0;
+  checkFlowRule(-1.0, assoc);
+  EXPECT_NEAR(assoc.penetration, 0.01, 1e-12);
+  EXPECT_NEAR(assoc.flowRuleResidual, 0.01, 1e-9);  // + the cone margin times the slip
+}
+
 // Rolling free, Coulomb: on a 40 degree slope with mu = 0.2 the disc slides and spins (tan beta > 3 mu).
 TEST(NonAssociated, InclineAboveThresholdSlidesOnTheConeWithSmallDilation) {
   const double mu = 0.2, nu = 0.01, beta = 40.0 * kPi / 180.0, g = 9.81;
@@ -224,6 +249,10 @@ TEST_P(PackingFlowRule, SatisfiesEquilibriumConeAndTheFlowRule) {
     }
   }
   EXPECT_GE(sliding, 3);  // not vacuous: some loaded contacts slide
+  // The step's own check of the rule (StepResult::flowRuleResidual, penetration, coneResidual) agrees.
+  EXPECT_LT(r.flowRuleResidual, 2e-8);
+  EXPECT_LT(r.penetration, 1e-5);
+  EXPECT_LT(r.coneResidual, 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Dilation, PackingFlowRule, ::testing::Values(0.0, 0.05));

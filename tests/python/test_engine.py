@@ -241,6 +241,9 @@ def test_dilation_selects_non_associated_sliding(O):
     log = gcd.stepLog()
     assert [e["iter"] for e in log] == [1, 2] and all(e["status"] == "solved" for e in log)
     assert all(e["residual"] <= 1e-10 and not e["stalled"] for e in log)
+    # The rule checked contact by contact: the loaded contact's gap after the step is nu |slip| = 0.
+    assert all(e["flowRuleResidual"] < 1e-8 and e["penetration"] < 1e-8 and e["coneResidual"] < 1e-8 for e in log)
+    assert gcd.info()["flowRuleResidual"] == log[-1]["flowRuleResidual"]
     with pytest.raises(ValueError, match="dilation"):
         gcd.ContactDynamicsEngine(dilation=float("nan"))
     with pytest.raises(ValueError, match="identifier"):
