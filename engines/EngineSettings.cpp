@@ -66,6 +66,7 @@ const std::vector<Attribute>& table() {
       plain<double>("staticRegularization", [](EngineSettings& e) -> double& { return e.step.staticRegularization; }),
       plain<double>("mechanismBound", [](EngineSettings& e) -> double& { return e.step.mechanismBound; }),
       plain<double>("dilation", [](EngineSettings& e) -> double& { return e.step.dilation; }),
+      plain<double>("tangentialCompliance", [](EngineSettings& e) -> double& { return e.step.tangentialCompliance; }),
       plain<int>("maxSplits", [](EngineSettings& e) -> int& { return e.step.maxSplits; }),
       // The contact model from two switches: frictionless wins; otherwise rolling free or locked.
       {"frictionless",

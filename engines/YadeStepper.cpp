@@ -341,6 +341,7 @@ bool YadeStepper::step(const bp::object& O) {
   dimension_ = dimension;
   hasResult_ = true;
   if (!(dimension == 2 ? last_.solved() : last3_.solved())) return false;
+  if (dimension == 2) rememberTangentialForces(last_, scene_);  // kept across steps (readDiscs leaves it)
   const auto tw = Clock::now();
   dimension == 2 ? writeDiscs(dt) : writeSpheres();
   writeSeconds_ = secondsSince(tw);

@@ -241,6 +241,13 @@ void ContactDynamics::apply(const StepResult& result, Scene& scene) {
     scene.walls[w].point = result.wallPoints[w];
     scene.walls[w].vel = result.wallVelocities[w];
   }
+  rememberTangentialForces(result, scene);
+}
+
+void rememberTangentialForces(const StepResult& result, Scene& scene) {
+  scene.tangentialForces.clear();
+  for (const ContactResult& c : result.contacts)
+    if (c.state != ContactState::Open && c.q != 0.0) scene.tangentialForces[pairKey(c.a, c.b, c.wall)] = c.q;
 }
 
 }  // namespace gcd

@@ -20,6 +20,10 @@ namespace gcd {
 
 struct StepAssembly;
 
+/// Scene::tangentialForces from a solved step's loaded contacts (the elastic reference of the next step,
+/// StepSettings::tangentialCompliance). ContactDynamics::apply calls it.
+void rememberTangentialForces(const StepResult& result, Scene& scene);
+
 class ContactDynamics {
  public:
   /// @throws InputError if a setting is outside its range.

@@ -35,6 +35,16 @@ struct StepSettings {
   /// form (QpProblem.hpp), solved by the same interior-point loop with an unsymmetric (KLU)
   /// factorisation; nu = 0 is the classical frictional contact problem (Coulomb friction, no dilation).
   double dilation = -1.0;
+  /// Non-associated sliding only (2D, the force form): an elastic tangential spring in every frictional
+  /// contact, of compliance R_t = tangentialCompliance * W_tt, W_tt the contact's own tangential Delassus
+  /// term B_T H^-1 B_T' (its slip per unit tangential force over the step, neighbours held), so R_t
+  /// scales with dt^2 and the rigid rule returns as dt -> 0. Below the cone the contact slips elastically
+  /// by R_t (q - q_prev), q_prev its force at the end of the previous step (Scene::tangentialForces): a
+  /// tangential spring as in soft DEM's Cundall-Strack law, recoverable, no creep at rest. Normals stay
+  /// rigid. The rigid Coulomb problem of a dense packing can have many solutions or none (every solver we
+  /// tried wanders, docs/formulation.md "Coulomb friction"); this makes it well posed. 0: rigid. Dynamic
+  /// steps only (the static limit has no inertia to scale it by: there it is ignored). Range [0, 10].
+  double tangentialCompliance = 0.0;
   ContactSettings contacts;
   SolverSettings solver;
   /// Static limit only: a small inertia epsilon on every disc unknown (scaled units: the force scale per

@@ -254,6 +254,27 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
     const double rhs[2] = {(pc.gap - cN - mu * cT) / L, (pc.gap - cN + mu * cT) / L};
     as.block[c] = conic.addBlock(ConeKind::Orthant, dofs, nfree, rows, rhs, nrows);
   }
+  if (force && dynamic && s.tangentialCompliance > 0) {
+    // R_t relative to each frictional contact's own tangential Delassus term (B_T H^-1 B_T'): it scales
+    // with dt^2 (StepSettings::tangentialCompliance). The elastic reference q_prev enters the slip's offset:
+    // slip - R_t (q - q_prev) = the plastic flow.
+    lcp.compliance.setZero(lcp.forces());
+    for (size_t c = 0; c < contacts.size(); ++c) {
+      const int b = as.block[c];
+      if (b < 0 || lcp.kinStart[b + 1] - lcp.kinStart[b] != 2) continue;
+      const int k0 = lcp.kinStart[b], nd = lcp.dofStart[b + 1] - lcp.dofStart[b];
+      const double* B = &lcp.kin[lcp.kinValueStart[b]];
+      double w = 0.0;
+      for (int j = 0; j < nd; ++j) w += B[nd + j] * B[nd + j] / lcp.H[lcp.dofs[lcp.dofStart[b] + j]];
+      const double R = s.tangentialCompliance * w;
+      lcp.compliance[k0 + 1] = R;
+      const PotentialContact& pc = contacts[c];
+      const bool wall = pc.wall >= 0;
+      const auto it = scene.tangentialForces.find(
+          pairKey(scene.discs[pc.i].id, wall ? scene.walls[pc.wall].id : scene.discs[pc.j].id, wall));
+      if (it != scene.tangentialForces.end()) lcp.c[k0 + 1] -= R * it->second / F;
+    }
+  }
 }
 
 Vec2 wallDisplacement(const Scene& scene, const StepAssembly& as, int w, const Eigen::VectorXd& y) {

@@ -7,7 +7,10 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
+#include <map>
+#include <utility>
 #include <vector>
 
 namespace gcd {
@@ -54,9 +57,20 @@ struct Wall {
   double mass = 0.0;        ///< force-controlled, dynamic mode: mass of the platen (0: massless), >= 0
 };
 
+/// A contact pair by body ids: (smaller disc id, larger disc id, 0), or (disc id, wall id, 1).
+using PairKey = std::array<int, 3>;
+inline PairKey pairKey(int a, int b, bool wall) {
+  if (!wall && a > b) std::swap(a, b);
+  return {a, b, wall ? 1 : 0};
+}
+
 struct Scene {
   std::vector<Disc> discs;
   std::vector<Wall> walls;
+  /// The tangential force q [N] of each loaded contact at the end of the previous step, by pair (q does not
+  /// change sign when a and b swap): the elastic reference of StepSettings::tangentialCompliance, written by
+  /// ContactDynamics::apply (rememberTangentialForces). Empty: no contact remembers a force.
+  std::map<PairKey, double> tangentialForces;
 };
 
 }  // namespace gcd

@@ -19,6 +19,7 @@ void LcpProblem::reset(int unknowns) {
   kinValueStart.assign(1, 0);
   kin.clear();
   c.resize(0);
+  compliance.resize(0);
   flowValueStart.assign(1, 0);
   phi.clear();
   psi.clear();

@@ -10,7 +10,8 @@
 //     forces           Phi' sigma + z = 0           (z >= 0: phi_r' sigma <= 0, e.g. q - mu p <= 0)
 //     complementarity  z_r kappa_r = 0,  z, kappa >= 0.
 // Psi = Phi is the associated QP again (in its force form); psi_r = (-nu, +-1) != phi_r = (-mu, +-1) makes
-// it an LCP, and nu = 0 needs the row p >= 0 (phi = psi = (-1, 0)) to close it.
+// it an LCP, and nu = 0 needs the row p >= 0 (phi = psi = (-1, 0)) to close it. An optional compliance R
+// (diagonal, per force component) relaxes the kinematics to B y - c - R sigma = Psi kappa.
 #pragma once
 
 #include "solver/ConicProblem.hpp"
@@ -39,6 +40,9 @@ struct LcpProblem {
   std::vector<int> flowValueStart{0};  ///< (blocks + 1) into phi and psi
   std::vector<double> phi;             ///< k_b x r_b
   std::vector<double> psi;             ///< k_b x r_b
+  /// (k) compliance R >= 0 of each force component, or empty (rigid): the kinematics become
+  /// B y - c - R sigma = Psi kappa, a contact closing by R p under its force p (scaled units).
+  Eigen::VectorXd compliance;
 
   int rows() const { return rowStart.back(); }
   int blocks() const { return static_cast<int>(rowStart.size()) - 1; }

@@ -354,8 +354,22 @@ void readLcp(const Json& j, StoredProblem& out) {
       const std::vector<double> B = numbers(o, "B", k * static_cast<long>(d.size()));
       const std::vector<double> phi = numbers(o, "phi", k * r), psi = numbers(o, "psi", k * r);
       const std::vector<int> dofs(d.begin(), d.end());
-      pb.addBlock(dofs.data(), static_cast<int>(dofs.size()), B.data(), c.data(), static_cast<int>(k),
-                       phi.data(), psi.data(), static_cast<int>(r));
+      const int blockIndex = pb.addBlock(dofs.data(), static_cast<int>(dofs.size()), B.data(), c.data(),
+                                         static_cast<int>(k), phi.data(), psi.data(), static_cast<int>(r));
+      if (o.contains("compliance")) {  // optional, k values >= 0
+        const std::vector<double> R = numbers(o, "compliance", k);
+        for (double v : R)
+          if (!(v >= 0)) fail("\"compliance\" must be >= 0");
+        if (pb.compliance.size() < pb.forces()) {
+          const long old = pb.compliance.size();
+          pb.compliance.conservativeResize(pb.forces());
+          pb.compliance.segment(old, pb.forces() - old).setZero();
+        }
+        for (long i = 0; i < k; ++i) pb.compliance[pb.kinStart[blockIndex] + i] = R[i];
+      } else if (pb.compliance.size() > 0) {
+        pb.compliance.conservativeResize(pb.forces());
+        pb.compliance.tail(k).setZero();
+      }
     } catch (const InputError& e) {
       fail(where + ": " + std::string(e.what()).substr(std::string("problem file: ").size()));
     }
@@ -421,6 +435,7 @@ void writeProblem(const std::string& path, const LcpProblem& pb, const SolverSet
     w.integer(r);
     w.numbers("phi", slice(pb.phi, pb.flowValueStart[b], k * r));
     w.numbers("psi", slice(pb.psi, pb.flowValueStart[b], k * r));
+    if (pb.compliance.size() > 0) w.numbers("compliance", pb.compliance.segment(pb.kinStart[b], k));
     w.close('}');
   }
   w.close(']');

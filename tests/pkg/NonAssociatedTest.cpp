@@ -192,6 +192,61 @@ TEST(NonAssociated, FlowRuleCheckMeasuresTheDilationOfTheRuleNotSolved) {
   EXPECT_NEAR(assoc.flowRuleResidual, 0.01, 1e-9);  // + the cone margin times the slip
 }
 
+// The tangential spring of StepSettings::tangentialCompliance: R_t = eps dt^2 / m for a disc with locked
+// rotation on a floor (its tangential Delassus term). Pushed from rest along the floor by F < mu m g, with
+// theta = 1: m delta / dt^2 = F - q and delta = R_t q, so q = F / (1 + eps) and the disc moves by
+// delta = eps F dt^2 / (m (1 + eps)); then it comes to rest carrying F with the spring stretched by
+// eps F dt^2 / m, and stays there (the spring remembers its force: no creep). Rigid: no motion. Above the
+// cone it slides with q = mu p whatever eps. The normal stays rigid.
+TEST(NonAssociated, TangentialSpringStretchesByEpsFDt2OverMAndHolds) {
+  const double g = TiltedBlock::g, mu = TiltedBlock::mu;
+  for (const double eps : {0.0, 0.01, 0.1}) {
+    TiltedBlock block(0.0);
+    StepSettings& s = block.settings;
+    s.dilation = 0.0;
+    s.tangentialCompliance = eps;
+    Scene scene = block.scene;
+    const double m = scene.discs[0].mass, dt = s.dt, F = 0.5 * mu * m * g;
+    const double ref = F * dt * dt / m;  // the displacement scale (the rigid solve slips ~2e-8 ref a step)
+    scene.discs[0].force = Vec2(F, 0.0);
+    ContactDynamics dyn(s);
+    StepResult r = dyn.step(scene);
+    ASSERT_EQ(r.solve.status, SolverStatus::Solved) << eps;
+    EXPECT_NEAR(std::abs(r.contacts[0].q), F / (1.0 + eps), 1e-8 * m * g) << eps;
+    EXPECT_NEAR(r.discs[0].pos.x(), eps * ref / (1.0 + eps), 1e-6 * ref) << eps;
+    EXPECT_NEAR(r.contacts[0].closing, 0.0, 1e-12) << eps;
+    for (int k = 0; k < 80; ++k) {
+      ContactDynamics::apply(r, scene);
+      r = dyn.step(scene);
+      ASSERT_EQ(r.solve.status, SolverStatus::Solved) << eps << " step " << k;
+    }
+    const double x80 = r.discs[0].pos.x();
+    EXPECT_NEAR(std::abs(r.contacts[0].q), F, 1e-6 * m * g) << eps;
+    EXPECT_NEAR(x80, eps * ref, 1e-4 * ref) << eps;
+    for (int k = 0; k < 40; ++k) {
+      ContactDynamics::apply(r, scene);
+      r = dyn.step(scene);
+    }
+    EXPECT_NEAR(r.discs[0].pos.x(), x80, 1e-5 * ref) << eps;  // held: a creep would be 40 eps ref
+    EXPECT_NEAR(r.discs[0].pos.y(), 0.25, 1e-12) << eps;
+  }
+  // Above the cone: sliding at the Coulomb force, the spring does not change it.
+  TiltedBlock block(0.0);
+  block.settings.dilation = 0.0;
+  block.settings.tangentialCompliance = 0.1;
+  Scene scene = block.scene;
+  const double m = scene.discs[0].mass;
+  scene.discs[0].force = Vec2(2.0 * mu * m * g, 0.0);
+  const StepResult r = ContactDynamics(block.settings).step(scene);
+  ASSERT_TRUE(r.solved());
+  EXPECT_NEAR(std::abs(r.contacts[0].q), mu * r.contacts[0].p, 1e-8 * m * g);
+  EXPECT_NEAR(r.discs[0].vel.x(), (2.0 * mu * m * g - mu * m * g) / m * block.settings.dt, 1e-8);
+  StepSettings bad;
+  bad.dt = 0.01;
+  bad.tangentialCompliance = -1e-3;
+  EXPECT_THROW(ContactDynamics{bad}, InputError);
+}
+
 // Rolling free, Coulomb: on a 40 degree slope with mu = 0.2 the disc slides and spins (tan beta > 3 mu).
 TEST(NonAssociated, InclineAboveThresholdSlidesOnTheConeWithSmallDilation) {
   const double mu = 0.2, nu = 0.01, beta = 40.0 * kPi / 180.0, g = 9.81;

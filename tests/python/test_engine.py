@@ -246,6 +246,8 @@ def test_dilation_selects_non_associated_sliding(O):
     assert gcd.info()["flowRuleResidual"] == log[-1]["flowRuleResidual"]
     with pytest.raises(ValueError, match="dilation"):
         gcd.ContactDynamicsEngine(dilation=float("nan"))
+    with pytest.raises(ValueError, match=r"tangentialCompliance.*\[0, 10\]"):
+        gcd.ContactDynamicsEngine(tangentialCompliance=-0.1)
     with pytest.raises(ValueError, match="identifier"):
         gcd.ContactDynamicsEngine(label="b-1")
 

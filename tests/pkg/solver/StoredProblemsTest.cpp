@@ -56,8 +56,9 @@ TEST(StoredProblems, ReplayAsRecorded) {
 // A step's program written and read back is the same program: the same iterates bit for bit.
 TEST(StoredProblems, RoundTripIsBitIdentical) {
   const Scene scene = randomPacking(200, 3, 0.5);
-  for (double nu : {-1.0, 0.01}) {
-    const StepSettings s = packingStep(nu);
+  for (double nu : {-1.0, 0.01, 0.0}) {
+    StepSettings s = packingStep(nu);
+    if (nu == 0.0) s.tangentialCompliance = 0.05;  // with the compliance of each block
     StoredProblem original;
     original.settings = s.solver;
     const StepAssembly as = assembleProgram(scene, s, original.conic, original.lcp);
@@ -75,6 +76,8 @@ TEST(StoredProblems, RoundTripIsBitIdentical) {
     EXPECT_EQ(a.conic.z, b.conic.z) << "nu " << nu;
     EXPECT_EQ(a.lcp.y, b.lcp.y) << "nu " << nu;
     EXPECT_EQ(a.lcp.sigma, b.lcp.sigma) << "nu " << nu;
+    EXPECT_EQ(original.lcp.compliance, back.lcp.compliance) << "nu " << nu;
+    if (nu == 0.0) EXPECT_GT(back.lcp.compliance.maxCoeff(), 0.0);
   }
 }
 
