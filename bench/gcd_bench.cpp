@@ -7,7 +7,7 @@
 //                             1,000 and 5,000 of them
 //   --ordering auto|amd|metis|nesdis: CHOLMOD's fill-reducing ordering
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
-//            --dilation NU (non-associated sliding: the LCP with KLU),
+//            --dilation NU (non-associated sliding: the LCP with KLU), --tangential-compliance EPS,
 //            --export DIR (writes the program of every solve to DIR/bench-N.json, -stepK with --steps, docs/problem-format.md)
 #include "ContactDynamics.hpp"
 #include "SphereDynamics.hpp"
@@ -32,6 +32,7 @@ struct Options {
   int steps = 1;
   unsigned long seed = 7;
   double dilation = -1.0;
+  double tangentialCompliance = 0.0;
   std::string exportDirectory;
 };
 
@@ -57,6 +58,8 @@ Options parse(int argc, char** argv) {
       o.seed = std::strtoul(value().c_str(), nullptr, 10);
     } else if (arg == "--dilation") {
       o.dilation = std::atof(value().c_str());
+    } else if (arg == "--tangential-compliance") {
+      o.tangentialCompliance = std::atof(value().c_str());
     } else if (arg == "--dimension") {
       o.dimension = std::atoi(value().c_str());
       if (o.dimension != 2 && o.dimension != 3) {
@@ -77,7 +80,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis]\n");
       std::exit(2);
     }
   }
@@ -111,13 +114,13 @@ void print(int n, const Options& opt, const Result& r, double porosity, double p
       "\"all_factorizations_seconds\": %.6f, \"solve_seconds\": %.6f, \"factor_nnz\": %ld, "
       "\"step_over_factorization\": %.2f, \"residual\": %.3e, \"non_edge_pairs\": %ld, "
       "\"triangulation\": \"%s\", \"ordering\": \"%s\", \"porosity\": %.4f, \"packing_seconds\": %.3f, "
-      "\"dt\": %.6g, \"dilation\": %g}\n",
+      "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"flow_rule_residual\": %.3e}\n",
       n, opt.dimension, r.activeContacts, r.potentialContacts, r.solve.iterations, r.stepSeconds,
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
       perFactor > 0 ? r.stepSeconds / perFactor : 0.0, r.solve.residual, r.nonEdgePairs,
       opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", orderingName(opt.ordering),
-      porosity, prepSeconds, dt, opt.dilation);
+      porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, r.flowRuleResidual);
   std::fflush(stdout);
 }
 
@@ -129,6 +132,7 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   settings.theta = 1.0;
   settings.contacts.triangulation = opt.triangulation;
   settings.dilation = opt.dilation;
+  settings.tangentialCompliance = opt.tangentialCompliance;
   settings.solver.ordering = opt.ordering;
   return settings;
 }

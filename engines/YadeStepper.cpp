@@ -444,6 +444,7 @@ bp::list YadeStepper::contacts() const {
       bp::dict d = contactDict(c);
       d["q"] = c.q;
       d["slip"] = c.slip;
+      d["elasticSlip"] = c.elasticSlip;
       out.append(d);
     }
   } else {

@@ -26,7 +26,7 @@ void checkFlowRule(double dilation, Result& result) {
   for (const auto& c : result.contacts) pMax = std::max(pMax, c.p);
   for (const auto& c : result.contacts) {
     const double nu = dilation >= 0 ? std::min(dilation, c.mu) : c.mu;
-    const double slip = magnitude(c.slip);
+    const double slip = magnitude(c.slip - c.elasticSlip);  // the plastic flow
     const double open = (c.gap - c.closing - nu * slip) / L;  // >= 0; zero where a force acts
     result.penetration = std::max(result.penetration, -open);
     if (pMax <= 0) continue;

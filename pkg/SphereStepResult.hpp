@@ -26,6 +26,7 @@ struct SphereContactResult {
   Vec3 q{0.0, 0.0, 0.0};      ///< tangential force vector
   double closing = 0.0;       ///< normal closing displacement over the step
   Vec3 slip{0.0, 0.0, 0.0};   ///< tangential slip of the contact point over the step (a relative to b)
+  Vec3 elasticSlip{0.0, 0.0, 0.0};  ///< always 0 (no tangential spring in 3D yet)
   ContactState state = ContactState::Open;
 };
 

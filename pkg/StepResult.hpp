@@ -31,6 +31,9 @@ struct ContactResult {
   double q = 0.0;        ///< tangential force, |q| <= mu p
   double closing = 0.0;  ///< normal closing displacement du_N over the step (eq. 33)
   double slip = 0.0;     ///< tangential slip du_T over the step (eq. 33)
+  /// The tangential spring's part of slip (StepSettings::tangentialCompliance): R_t (q - q_prev); the rest
+  /// is the plastic flow, which dilates by nu. 0 when rigid.
+  double elasticSlip = 0.0;
   ContactState state = ContactState::Open;
 };
 

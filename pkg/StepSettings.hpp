@@ -42,9 +42,12 @@ struct StepSettings {
   /// by R_t (q - q_prev), q_prev its force at the end of the previous step (Scene::tangentialForces): a
   /// tangential spring as in soft DEM's Cundall-Strack law, recoverable, no creep at rest. Normals stay
   /// rigid. The rigid Coulomb problem of a dense packing can have many solutions or none (every solver we
-  /// tried wanders, docs/formulation.md "Coulomb friction"); this makes it well posed. 0: rigid. Dynamic
-  /// steps only (the static limit has no inertia to scale it by: there it is ignored). Range [0, 10].
-  double tangentialCompliance = 0.0;
+  /// tried wanders, docs/formulation.md "Coulomb friction"); this makes it well posed. 0: rigid (exact
+  /// Coulomb, which a dense dynamic packing rarely lets the solver reach). 0.1, the default, was the most
+  /// robust of 0.03 / 0.1 / 0.3 on the 1,500-disc column and its run-out tends to the rigid limit of YADE's
+  /// viscoelastic soft DEM as dt shrinks. Dynamic steps only (the static limit has no inertia to scale it
+  /// by: there it is ignored). Range [0, 10].
+  double tangentialCompliance = 0.1;
   ContactSettings contacts;
   SolverSettings solver;
   /// Static limit only: a small inertia epsilon on every disc unknown (scaled units: the force scale per

@@ -162,7 +162,7 @@ def info(label=_LABEL):
 
 def contacts(label=_LABEL):
     """Contacts of the last step of the engine `label`: list of dicts with ids, wall, normal, gap, mu, p, q,
-    closing, slip, state ('open', 'sticking', 'sliding')."""
+    closing, slip, state ('open', 'sticking', 'sliding'); in 2D elasticSlip (the tangential spring's part of slip)."""
     s = _sessions.get(label)
     return s.stepper.contacts() if s else []
 

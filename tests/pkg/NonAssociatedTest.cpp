@@ -107,6 +107,7 @@ struct TiltedBlock {
     settings.model = ContactModel::RotationsLocked;
     settings.gravity = Vec3(g * std::sin(beta), -g * std::cos(beta), 0.0);
     settings.solver.tolerance = 1e-10;
+    settings.tangentialCompliance = 0.0;  // the rigid rule
   }
 };
 
@@ -215,6 +216,9 @@ TEST(NonAssociated, TangentialSpringStretchesByEpsFDt2OverMAndHolds) {
     EXPECT_NEAR(std::abs(r.contacts[0].q), F / (1.0 + eps), 1e-8 * m * g) << eps;
     EXPECT_NEAR(r.discs[0].pos.x(), eps * ref / (1.0 + eps), 1e-6 * ref) << eps;
     EXPECT_NEAR(r.contacts[0].closing, 0.0, 1e-12) << eps;
+    // All of it elastic (sticking): no plastic slip, so the rule holds.
+    EXPECT_NEAR(r.contacts[0].elasticSlip, r.contacts[0].slip, 1e-6 * ref) << eps;
+    EXPECT_LT(r.flowRuleResidual, 1e-8) << eps;
     for (int k = 0; k < 80; ++k) {
       ContactDynamics::apply(r, scene);
       r = dyn.step(scene);
@@ -258,6 +262,7 @@ TEST(NonAssociated, InclineAboveThresholdSlidesOnTheConeWithSmallDilation) {
   s.gravity = Vec3(g * std::sin(beta), -g * std::cos(beta), 0.0);
   s.dilation = nu;
   s.solver.tolerance = 1e-10;
+  s.tangentialCompliance = 0.0;  // the rigid rule
   ContactDynamics dyn(s);
   const StepResult r = dyn.step(scene);
   ASSERT_TRUE(r.solved());
@@ -353,6 +358,14 @@ TEST(NonAssociated, StalledStepIsTakenInHalves) {
   EXPECT_EQ(split.substeps, 2);
   EXPECT_EQ(split.splitFrom, SolverStatus::Stalled);
   EXPECT_LE(split.solve.residual, s.solver.acceptableTolerance);
+  // With the default tangential spring the same whole step is solved at once, to the tolerance.
+  StepSettings spring = s;
+  spring.maxSplits = 0;
+  spring.tangentialCompliance = StepSettings{}.tangentialCompliance;
+  ASSERT_GT(spring.tangentialCompliance, 0.0);
+  const StepResult sprung = ContactDynamics(spring).step(scene);
+  EXPECT_EQ(sprung.solve.status, SolverStatus::Solved) << sprung.solve.residual;
+  EXPECT_EQ(sprung.penetration, 0.0);
 
   StepSettings h = s;
   h.dt = 0.5 * s.dt;

@@ -62,6 +62,7 @@ inline StepSettings packingStep(double nu = -1.0) {
   s.dt = 0.08;
   s.gravity = Vec3(0, -9.81, 0.0);
   s.dilation = nu;
+  s.tangentialCompliance = 0.0;  // the rigid rule (the default's tangential spring is tested on its own)
   return s;
 }
 

@@ -57,7 +57,9 @@ def gcdStep(O, ids, mu, **engine):
     """One gcd step; returns the initial state's reference solution too (same contact pairs)."""
     before = [(tuple(O.bodies[b].state.pos), tuple(O.bodies[b].state.vel), tuple(O.bodies[b].state.angVel))
               for b in ids]
-    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0), tolerance=1e-13, acceptableTolerance=1e-12, **engine)]
+    # Siconos solves the rigid problem: no tangential spring (the engine's default for nu < mu).
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0), tolerance=1e-13, acceptableTolerance=1e-12,
+                                           tangentialCompliance=0.0, **engine)]
     O.dt = DT
     # The reference needs gcd's contact set: take it from a step, then restore the state and step again.
     O.step()
