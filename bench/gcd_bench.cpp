@@ -32,7 +32,7 @@ struct Options {
   int steps = 1;
   unsigned long seed = 7;
   double dilation = -1.0;
-  double tangentialCompliance = 0.0;
+  double tangentialCompliance = gcd::StepSettings{}.tangentialCompliance;
   std::string exportDirectory;
 };
 

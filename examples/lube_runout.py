@@ -12,11 +12,11 @@ tbar-per-aspect * a (taller columns take longer) in steps of --dtbar (or --steps
 for rest: the run-out change over the last 10 % of the time must be below --settle-runout (1 %) and the fastest
 disc of the connected deposit below --settle-speed (0.05) times sqrt(g h0); if not, it goes on in chunks of 25 %
 of its t-bar, up to --max-extension times more. Both measures are reported whatever the outcome. A step that
-does not converge (gcd.StepError) is recorded and ends that run. With the engine's defaults the LCP stalls above
-acceptableTolerance on the first steps of a 1,500-disc column and the LCP runs stop there; with
-`--acceptable-tolerance 1e-2` (and the engine's step splitting) every run completes (the figure in docs/figures);
-the paper's reading (4.5, Fig. 9: keep the iterate reached after 50 iterations) is `--acceptable-tolerance 0.99
---stall-iterations 50`.
+does not converge (gcd.StepError) is recorded and ends that run. At the engine's defaults (with its tangential
+spring for nu < mu) every run of the figure in docs/figures completes; with the rigid rule,
+`--tangential-compliance 0`, the LCP stalls above acceptableTolerance on the first steps of a 1,500-disc
+column and the runs stop there. The paper's reading (4.5, Fig. 9: keep the iterate reached after 50
+iterations) is `--acceptable-tolerance 0.99 --stall-iterations 50`.
 
 Lube, Huppert, Sparks & Freundt (2005), Phys. Rev. E 72, 041301 (2D columns):
   (L_inf - L0)/L0 = 1.2 a for a < 1.8,  1.9 a^(2/3) for a > 2.8;  H_inf/L0 = a for a < 1.15,  a^(2/5) above.

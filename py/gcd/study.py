@@ -8,11 +8,13 @@ from . import engine
 #: Command-line option -> engine attribute, for the solver settings the studies expose.
 SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
                   ("stall_iterations", "stallIterations", int),
-                  ("max_iterations", "maxIterations", int))
+                  ("max_iterations", "maxIterations", int),
+                  ("tangential_compliance", "tangentialCompliance", float))
 
 
 def addSolverArguments(parser):
-    """--acceptable-tolerance, --stall-iterations, --max-iterations (default: the engine's)."""
+    """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance (default: the
+    engine's; --tangential-compliance 0 is the rigid rule)."""
     for dest, attribute, kind in SOLVER_OPTIONS:
         parser.add_argument("--" + dest.replace("_", "-"), type=kind, default=None,
                             help="engine %s (default: gcd's)" % attribute)
