@@ -291,3 +291,34 @@ def test_settings_defaults_come_from_the_core_and_times_are_named(O):
     assert 0 < engine.solveTime <= engine.stepTime
     with pytest.raises(ValueError, match="triangulation = 'voronoi' is outside its allowed values"):
         gcd.ContactDynamicsEngine(triangulation="voronoi")
+
+
+def test_coulomb_column_runs_at_the_defaults_with_the_tangential_spring(O):
+    # A 300-disc column released (nu = 0, Coulomb friction). The rigid LCP of such a dense dynamic packing
+    # stalls within the first steps; the engine's default tangential spring (tangentialCompliance 0.1, an
+    # elastic tangential compliance ~ dt^2) keeps every step: each one accepted, nearly all to the full
+    # tolerance, no penetration (normals stay rigid), the spring's elastic slip reported per contact.
+    column = collapse.buildColumn(O, particles=300, aspect=1.42, verbose=False)
+    O.bodies.erase(column.gate)
+    h0 = column.height(O)
+    O.dt = 4.0 * math.sqrt(h0 / 9.81) / 100
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), dilation=0.0, maxSplits=0)]
+    assert gcd.SETTINGS["tangentialCompliance"] == pytest.approx(0.1)
+    x0 = [O.bodies[i].state.pos[0] for i in column.discs]
+    for _ in range(20):
+        O.step()
+    log = gcd.stepLog()
+    assert len(log) == 20 and all(e["status"] in ("solved", "almost solved") for e in log)
+    assert sum(e["status"] == "solved" for e in log) >= 16
+    assert all(e["penetration"] == 0.0 and e["coneResidual"] < 1e-9 for e in log)
+    assert all(e["flowRuleResidual"] < 1e-4 for e in log if e["status"] == "solved")
+    cs = gcd.contacts()
+    # well inside the cone all of the slip is the spring's (the plastic part is at the solver's tolerance;
+    # lightly loaded contacts near the cone may still slide within it, the force-weighted check covers them)
+    pMax = max(c["p"] for c in cs)
+    sticking = [c for c in cs if c["p"] > 1e-2 * pMax and abs(c["q"]) < 0.95 * c["mu"] * c["p"]]
+    assert len(sticking) > 100
+    assert max(abs(c["elasticSlip"]) for c in sticking) > 0.05 * column.rMean  # measured: 0.39
+    assert max(abs(c["slip"] - c["elasticSlip"]) for c in sticking) < 1e-3 * column.rMean  # measured: 1e-4
+    moved = max(O.bodies[i].state.pos[0] - x for i, x in zip(column.discs, x0))
+    assert moved > 0.5 * column.rMean  # the column is collapsing, not held

@@ -77,7 +77,9 @@ TEST(StoredProblems, RoundTripIsBitIdentical) {
     EXPECT_EQ(a.lcp.y, b.lcp.y) << "nu " << nu;
     EXPECT_EQ(a.lcp.sigma, b.lcp.sigma) << "nu " << nu;
     EXPECT_EQ(original.lcp.compliance, back.lcp.compliance) << "nu " << nu;
-    if (nu == 0.0) EXPECT_GT(back.lcp.compliance.maxCoeff(), 0.0);
+    if (nu == 0.0) {
+      EXPECT_GT(back.lcp.compliance.maxCoeff(), 0.0);
+    }
   }
 }
 
