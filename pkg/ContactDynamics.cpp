@@ -71,6 +71,7 @@ StepResult ContactDynamics::stepOnce(const Scene& scene) {
   const auto t0 = Clock::now();
   const StepSettings& s = settings_;
   validateScene(scene);
+  if (s.dilation >= 0 && s.tangentialCompliance > 0 && s.mode == StepMode::Dynamic) validateUniqueIds(scene);
   StepResult result;
 
   const auto tc = Clock::now();

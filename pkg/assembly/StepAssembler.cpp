@@ -259,13 +259,19 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
     // with dt^2 (StepSettings::tangentialCompliance). The elastic reference q_prev enters the slip's offset:
     // slip - R_t (q - q_prev) = the plastic flow.
     lcp.compliance.setZero(lcp.forces());
+    // Only the contacts that slide non-associated (nu < mu): the others keep the rigid rule, so nu -> mu
+    // approaches the associated answer.
     for (size_t c = 0; c < contacts.size(); ++c) {
       const int b = as.block[c];
-      if (b < 0 || lcp.kinStart[b + 1] - lcp.kinStart[b] != 2) continue;
+      if (b < 0 || lcp.kinStart[b + 1] - lcp.kinStart[b] != 2 || !(s.dilation < as.mu[c])) continue;
       const int k0 = lcp.kinStart[b], nd = lcp.dofStart[b + 1] - lcp.dofStart[b];
       const double* B = &lcp.kin[lcp.kinValueStart[b]];
       double w = 0.0;
-      for (int j = 0; j < nd; ++j) w += B[nd + j] * B[nd + j] / lcp.H[lcp.dofs[lcp.dofStart[b] + j]];
+      for (int j = 0; j < nd; ++j) {
+        const double h = lcp.H[lcp.dofs[lcp.dofStart[b] + j]];
+        if (B[nd + j] != 0.0 && h > 0.0) w += B[nd + j] * B[nd + j] / h;  // a massless platen: no term
+      }
+      if (!(w > 0.0) || !std::isfinite(w)) continue;
       const double R = s.tangentialCompliance * w;
       lcp.compliance[k0 + 1] = R;
       const PotentialContact& pc = contacts[c];

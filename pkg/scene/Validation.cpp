@@ -3,6 +3,7 @@
 #include "InputError.hpp"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace gcd {
@@ -122,6 +123,23 @@ void validateSettings(const StepSettings& s) {
   if (!(s.mechanismBound > 0)) fail(who, "mechanismBound", s.mechanismBound, "(0, inf)");
   if (!(s.maxSplits >= 0 && s.maxSplits <= 10)) fail(who, "maxSplits", s.maxSplits, "[0, 10]");
   validate(s.solver);
+}
+
+void validateUniqueIds(const Scene& scene) {
+  const auto check = [&](const char* kind, int count, auto id, auto name) {
+    std::map<int, int> seen;
+    for (int i = 0; i < count; ++i) {
+      const auto [it, fresh] = seen.emplace(id(i), i);
+      if (!fresh)
+        throw InputError(name(it->second) + " and " + name(i) + " share the " + kind +
+                         " id: the tangential spring (tangentialCompliance > 0) keys each contact by its bodies' "
+                         "ids; give every " + kind + " its own id, or set tangentialCompliance = 0");
+    }
+  };
+  check("disc", static_cast<int>(scene.discs.size()), [&](int i) { return scene.discs[i].id; },
+        [&](int i) { return discName(scene, i); });
+  check("wall", static_cast<int>(scene.walls.size()), [&](int i) { return scene.walls[i].id; },
+        [&](int i) { return wallName(scene, i); });
 }
 
 void validateScene(const Scene& scene) {

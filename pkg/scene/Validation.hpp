@@ -17,6 +17,9 @@ void validateSettings(const StepSettings& settings);
 /// @throws InputError for NaN/inf values, radius/mass/inertia <= 0, friction angles outside [0, pi/2),
 /// zero wall normals, blocked-DOF masks outside 0..7.
 void validateScene(const Scene& scene);
+/// Distinct disc ids and distinct wall ids (the tangential spring keys each contact by its bodies' ids,
+/// Scene::tangentialForces). @throws InputError naming the two bodies that share an id.
+void validateUniqueIds(const Scene& scene);
 /// @throws InputError when two discs overlap by more than the smaller radius, or a disc crosses a wall by
 /// more than its radius.
 void validateOverlaps(const Scene& scene, const std::vector<PotentialContact>& contacts);

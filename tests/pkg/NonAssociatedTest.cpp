@@ -251,6 +251,47 @@ TEST(NonAssociated, TangentialSpringStretchesByEpsFDt2OverMAndHolds) {
   EXPECT_THROW(ContactDynamics{bad}, InputError);
 }
 
+// The spring's compliance counts only the unknowns with inertia: a massless force-controlled platen (H = 0)
+// on a disc that a sideways load shears adds no term (0/0 was NaN), so the step solves, with the platen's
+// force carried and the shear held by friction. Bodies sharing an id are rejected (the spring keys contacts
+// by ids); the rigid rule does not need distinct ids.
+TEST(NonAssociated, TangentialSpringWithMasslessPlatenAndDuplicateIds) {
+  const double g = 9.81, mu = 0.4;
+  Scene scene;
+  scene.discs.push_back(makeDisc(0, Vec2(0.0, 0.25), 0.25, 3.0, std::atan(mu)));
+  scene.walls.push_back(makeWall(1, Vec2(0, 0), Vec2(0, 1), std::atan(mu)));
+  Wall platen = makeWall(2, Vec2(0, 0.5), Vec2(0, -1), std::atan(mu));
+  platen.forceControlled = true;
+  platen.force = 10.0;  // massless (mass 0)
+  scene.walls.push_back(platen);
+  const double m = scene.discs[0].mass;
+  scene.discs[0].force = Vec2(0.3 * mu * (m * g + 10.0), 0.0);
+  StepSettings s;
+  s.dt = 0.01;
+  s.gravity = Vec3(0, -g, 0);
+  s.dilation = 0.0;
+  s.model = ContactModel::RotationsLocked;
+  ASSERT_GT(s.tangentialCompliance, 0.0);  // the default spring
+  const StepResult r = ContactDynamics(s).step(scene);
+  ASSERT_EQ(r.solve.status, SolverStatus::Solved) << toString(r.solve.status) << " " << r.solve.residual;
+  double pFloor = 0.0, pPlaten = 0.0;
+  for (const ContactResult& c : r.contacts) (c.b == 1 ? pFloor : pPlaten) = c.p;
+  EXPECT_NEAR(pPlaten, 10.0, 1e-6 * 10.0);
+  EXPECT_NEAR(pFloor, 10.0 + m * g, 1e-6 * (10.0 + m * g));
+  EXPECT_LT(std::abs(r.discs[0].pos.x()), 1e-3 * 0.25);  // held: only the spring's stretch
+
+  Scene twins = scene;
+  twins.walls[1].id = 1;  // floor and platen share id 1
+  try {
+    ContactDynamics(s).step(twins);
+    ADD_FAILURE() << "no error for two walls with id 1";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("share the wall id"), std::string::npos) << e.what();
+  }
+  s.tangentialCompliance = 0.0;
+  EXPECT_TRUE(ContactDynamics(s).step(twins).solved());
+}
+
 // Rolling free, Coulomb: on a 40 degree slope with mu = 0.2 the disc slides and spins (tan beta > 3 mu).
 TEST(NonAssociated, InclineAboveThresholdSlidesOnTheConeWithSmallDilation) {
   const double mu = 0.2, nu = 0.01, beta = 40.0 * kPi / 180.0, g = 9.81;
