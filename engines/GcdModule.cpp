@@ -50,7 +50,9 @@ BOOST_PYTHON_MODULE(_gcd) {
   bp::class_<gcd::YadeStepper, boost::noncopyable>("YadeStepper", bp::init<bp::dict>())
       .def("step", &gcd::YadeStepper::step)
       .def("info", &gcd::YadeStepper::info)
-      .def("contacts", &gcd::YadeStepper::contacts);
+      .def("contacts", &gcd::YadeStepper::contacts)
+      .def("tangentialForces", &gcd::YadeStepper::tangentialForces)
+      .def("setTangentialForces", &gcd::YadeStepper::setTangentialForces);
   bp::def("defaults", &gcd::defaultEngineSettings,
           "The engine attributes and their defaults, read from the core's settings structs (gcd.SETTINGS).");
   bp::def("deposit", &deposit, (bp::arg("count"), bp::arg("rMin"), bp::arg("rMax"), bp::arg("width"),

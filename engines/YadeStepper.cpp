@@ -436,6 +436,22 @@ bp::dict YadeStepper::info() const {
   return d;
 }
 
+bp::list YadeStepper::tangentialForces() const {
+  bp::list out;
+  for (const auto& [key, q] : scene_.tangentialForces) out.append(bp::make_tuple(key[0], key[1], key[2] != 0, q));
+  return out;
+}
+
+void YadeStepper::setTangentialForces(const bp::list& forces) {
+  scene_.tangentialForces.clear();
+  for (long i = 0; i < bp::len(forces); ++i) {
+    const bp::object e = forces[i];
+    const int a = bp::extract<int>(e[0]), b = bp::extract<int>(e[1]);
+    const bool wall = bp::extract<bool>(e[2]);
+    scene_.tangentialForces[pairKey(a, b, wall)] = bp::extract<double>(e[3]);
+  }
+}
+
 bp::list YadeStepper::contacts() const {
   bp::list out;
   if (!hasResult_) return out;

@@ -40,6 +40,10 @@ class YadeStepper {
   /// Contacts of the last step: list of dicts (ids, wall, normal, gap, mu, p, q, closing, slip, state); in 3D
   /// normal, q and slip are 3-vectors.
   boost::python::list contacts() const;
+  /// The tangential spring's memory (Scene::tangentialForces) as a list of (a, b, wall, q), and its
+  /// replacement: a new session of the same engine that follows on from this one keeps its springs.
+  boost::python::list tangentialForces() const;
+  void setTangentialForces(const boost::python::list& forces);
 
  private:
   struct BodyRef {

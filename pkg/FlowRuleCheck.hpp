@@ -16,6 +16,11 @@ template <class Derived>
 double magnitude(const Eigen::MatrixBase<Derived>& v) {
   return v.norm();
 }
+inline double dot(double a, double b) { return a * b; }
+template <class A, class B>
+double dot(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
+  return a.dot(b);
+}
 
 /// Sets result.flowRuleResidual, penetration and coneResidual from result.contacts (forces, closing, slip
 /// and states already filled). `dilation` as StepSettings::dilation (negative: associated, nu = mu).
@@ -26,14 +31,18 @@ void checkFlowRule(double dilation, Result& result) {
   for (const auto& c : result.contacts) pMax = std::max(pMax, c.p);
   for (const auto& c : result.contacts) {
     const double nu = dilation >= 0 ? std::min(dilation, c.mu) : c.mu;
-    const double slip = magnitude(c.slip - c.elasticSlip);  // the plastic flow
+    const auto plastic = c.slip - c.elasticSlip;  // the plastic flow
+    const double slip = magnitude(plastic);
     const double open = (c.gap - c.closing - nu * slip) / L;  // >= 0; zero where a force acts
     result.penetration = std::max(result.penetration, -open);
     if (pMax <= 0) continue;
     // Complementarity weighted by the forces (the solver's measure): a gap under a normal force, a slip
     // under a tangential force inside the cone.
     const double inside = std::max(0.0, c.mu * c.p - magnitude(c.q)) / pMax;
-    result.flowRuleResidual = std::max(result.flowRuleResidual, c.p / pMax * std::abs(open) + inside * slip / L);
+    // ... and a slip against the force (friction dissipates: q . slip >= 0).
+    const double against = std::max(0.0, -dot(c.q, plastic)) / (pMax * L);
+    result.flowRuleResidual =
+        std::max(result.flowRuleResidual, c.p / pMax * std::abs(open) + inside * slip / L + against);
     result.coneResidual = std::max(result.coneResidual, (magnitude(c.q) - c.mu * c.p) / pMax);
   }
 }

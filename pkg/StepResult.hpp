@@ -65,8 +65,9 @@ struct StepResult {
   /// The sliding rule checked contact by contact on the step's answer (docs/formulation.md, "Checking a
   /// step"), nu = min(dilation, mu) (mu when associated), gap' = g0 - closing the gap after the step:
   /// flowRuleResidual, in mean radii weighted by the forces relative to the largest normal force p_max, the
-  /// largest (p / p_max) |gap' - nu |slip|| + ((mu p - |q|) / p_max) |slip| (a gap under a normal force, a
-  /// slip inside the cone: at the most loaded contact it is the gap error itself); penetration, in mean
+  /// largest (p / p_max) |gap' - nu |slip|| + ((mu p - |q|) / p_max) |slip| + max(0, -q slip) / p_max (a gap
+  /// under a normal force, a slip inside the cone, a slip against the force: at the most loaded contact the
+  /// first is the gap error itself); penetration, in mean
   /// radii, the largest nu |slip| - gap' > 0 of any contact (admissibility); coneResidual the largest
   /// |q| - mu p > 0 relative to p_max. All three vanish at an exact solution; a solved
   /// step has them at the level of the tolerance, an AlmostSolved one shows what was accepted.

@@ -3,7 +3,10 @@
 Keeping the settings in the PyRunner's command string (as JSON) is what makes O.save/O.load work: YADE saves
 the command with the scene, and in a fresh process the loaded PyRunner imports gcd and goes on with the same
 settings. Solver workspaces live in this module, keyed by the engine's label, and are dropped whenever
-O.iter does not follow on from the last step (O.loadTmp, O.load, O.reset): no stale state is reused.
+O.iter does not follow on from the last step (O.loadTmp, O.load, O.reset): no stale state is reused. The
+tangential springs of non-associated sliding (tangentialCompliance) remember the force of each contact from
+the previous step: they are kept when only the settings change, and start relaxed after such a jump (a
+reloaded scene's contacts carry no stored force; their first step stretches the springs again).
 """
 import json
 
@@ -47,8 +50,13 @@ _sessions = {}
 
 def _session(label, key, iteration):
     s = _sessions.get(label)
-    if s is None or s.key != key or (s.lastIter is not None and iteration != s.lastIter + 1):
+    follows = s is not None and (s.lastIter is None or iteration == s.lastIter + 1)
+    if s is None or s.key != key or not follows:
+        old = s
         s = _Session(key)
+        if old is not None and follows and old.lastIter is not None:
+            # New settings on the same run: the tangential springs keep their forces.
+            s.stepper.setTangentialForces(old.stepper.tangentialForces())
         _sessions[label] = s
     return s
 
@@ -147,7 +155,8 @@ def stepLog(label=_LABEL):
     or spheres touching nothing; also as looseDiscs), substeps, seconds (the step's wall time), and the sliding
     rule checked contact by contact on the answer (None for a step that did not solve; of the last substep
     when split): flowRuleResidual (mean radii, weighted by the forces over the largest normal force p_max: the
-    largest (p/p_max)|gap' - nu |slip|| + ((mu p - |q|)/p_max)|slip|), penetration (mean radii: the largest nu |slip| - gap' > 0 of any contact) and
+    largest (p/p_max)|gap' - nu |slip|| + ((mu p - |q|)/p_max)|slip| + max(0, -q slip)/p_max, slip the
+    plastic part: slip - elasticSlip), penetration (mean radii: the largest nu |slip| - gap' > 0 of any contact) and
     coneResidual (the largest |q| - mu p > 0 over the largest normal force); nu = min(dilation, mu), mu when
     associated."""
     s = _sessions.get(label)

@@ -191,6 +191,12 @@ TEST(NonAssociated, FlowRuleCheckMeasuresTheDilationOfTheRuleNotSolved) {
   checkFlowRule(-1.0, assoc);
   EXPECT_NEAR(assoc.penetration, 0.01, 1e-12);
   EXPECT_NEAR(assoc.flowRuleResidual, 0.01, 1e-9);  // + the cone margin times the slip
+  // A friction force turned against the slip (q slip < 0) adds |q slip| / p_max = mu |slip| in mean radii.
+  assoc.contacts[0].closing = c.gap - mu * std::abs(c.slip);
+  assoc.contacts[0].q = -assoc.contacts[0].q;
+  assoc.flowRuleResidual = assoc.penetration = 0.0;
+  checkFlowRule(-1.0, assoc);
+  EXPECT_NEAR(assoc.flowRuleResidual, mu * std::abs(c.slip) / assoc.lengthScale, 1e-9);
 }
 
 // The tangential spring of StepSettings::tangentialCompliance: R_t = eps dt^2 / m for a disc with locked
