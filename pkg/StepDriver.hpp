@@ -60,8 +60,9 @@ void solveWithContactCheck(const StepSettings& s, Result& result, Assemble assem
 
 // Step splitting (StepSettings::maxSplits): a step whose solve stalls, runs out of iterations or fails
 // numerically is taken again as two half steps, each split again if needed, on a copy of the scene. The
-// result is the last substep's (state, contacts, forces) with the solve statistics of every attempt
-// accumulated (SolveInfo::accumulate) and `substeps` set; if a substep still fails, that substep's result
+// result is the last substep's (state, contacts, forces) with the solve statistics of the applied substeps
+// accumulated (SolveInfo::accumulate: status and residuals the worst of them) plus the cost of the failed
+// attempts they replaced (SolveInfo::accumulateCost), and `substeps` set; if a substep still fails, that substep's result
 // (nothing to apply) with the attempts' iterations and factorisations summed.
 
 inline bool splittable(SolverStatus status) {
@@ -84,7 +85,10 @@ Result splitStep(const Scene& scene, double dt, int maxSplits, Result first, Ste
   // Advances `work` by h, in halves (recursively, down to maxSplits levels) where a solve does not converge.
   const auto advance = [&](auto&& self, double h, int depth) -> bool {
     Result r = stepOnce(work, h);
-    total.accumulate(r.solve);
+    if (r.solved())
+      total.accumulate(r.solve);
+    else
+      total.accumulateCost(r.solve);  // replaced by its halves (or the failure reported below)
     if (r.solved()) {
       apply(r, work);
       ++substeps;

@@ -22,6 +22,15 @@ const char* toString(SolverStatus status) {
   return "unknown";
 }
 
+void SolveInfo::accumulateCost(const SolveInfo& later) {
+  iterations += later.iterations;
+  factorizations += later.factorizations;
+  solves += later.solves;
+  analyseSeconds += later.analyseSeconds;
+  factorizationSeconds += later.factorizationSeconds;
+  solveSeconds += later.solveSeconds;
+}
+
 void SolveInfo::accumulate(const SolveInfo& later) {
   iterations += later.iterations;
   factorizations += later.factorizations;

@@ -52,6 +52,9 @@ struct SolveInfo {
   /// the residuals the worst so far, the status AlmostSolved if either was, and stalled if either was; an
   /// unusable one makes the status, residual and stalled its own.
   void accumulate(const SolveInfo& later);
+  /// Adds only the cost of a later solve (iterations, factorisations, solves, times): an attempt that failed
+  /// and was replaced by others (a step split further), whose residual is not part of the answer.
+  void accumulateCost(const SolveInfo& later);
 };
 
 }  // namespace gcd

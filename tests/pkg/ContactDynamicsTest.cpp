@@ -4,6 +4,7 @@
 #include "TestScenes.hpp"
 
 #include "InputError.hpp"
+#include "StepDriver.hpp"
 
 #include <gtest/gtest.h>
 
@@ -118,6 +119,51 @@ TEST(ContactDynamics, SameInputGivesBitIdenticalOutput) {
     ContactDynamics::apply(a, scene);
     ContactDynamics::apply(b, other);
   }
+}
+
+// The splitting driver on a scripted step (StepDriver.hpp): the whole step stalls at 1e-3, its first half
+// stalls at 5e-3 and is taken in quarters (solved at 1e-7 and 3e-7), the second half is solved at 2e-7. The
+// answer is made of the three applied substeps: residual the worst of them (3e-7, not the 5e-3 of the
+// attempt that was replaced), status Solved, three substeps, every attempt's iterations counted.
+TEST(StepDriver, SplitStepReportsTheAppliedSubstepsAndCountsEveryAttempt) {
+  struct Result {
+    SolveInfo solve;
+    int substeps = 1;
+    SolverStatus splitFrom = SolverStatus::Solved;
+    double stepSeconds = 0.0;
+    double t = 0.0;  // the time this (sub)step ends at
+    bool solved() const { return solve.status == SolverStatus::Solved || solve.status == SolverStatus::AlmostSolved; }
+  };
+  struct Clocked {
+    double t = 0.0;
+  };
+  const auto attempt = [](double t0, double h) {
+    Result r;
+    r.solve.iterations = 10;
+    r.t = t0 + h;
+    if (h == 1.0) {
+      r.solve.status = SolverStatus::Stalled;
+      r.solve.residual = 1e-3;
+    } else if (h == 0.5 && t0 == 0.0) {
+      r.solve.status = SolverStatus::Stalled;
+      r.solve.residual = 5e-3;
+    } else {
+      r.solve.status = SolverStatus::Solved;
+      r.solve.residual = h == 0.25 ? (t0 == 0.0 ? 1e-7 : 3e-7) : 2e-7;
+    }
+    return r;
+  };
+  const Clocked scene;
+  const Result whole = attempt(0.0, 1.0);
+  const Result r = splitStep(
+      scene, 1.0, 2, whole, [&](const Clocked& s, double h) { return attempt(s.t, h); },
+      [](const Result& res, Clocked& s) { s.t = res.t; }, Clock::now());
+  EXPECT_EQ(r.solve.status, SolverStatus::Solved);
+  EXPECT_DOUBLE_EQ(r.solve.residual, 3e-7);
+  EXPECT_EQ(r.substeps, 3);
+  EXPECT_EQ(r.splitFrom, SolverStatus::Stalled);
+  EXPECT_EQ(r.solve.iterations, 5 * 10);  // whole, first half, two quarters, second half
+  EXPECT_DOUBLE_EQ(r.t, 1.0);
 }
 
 TEST(ContactDynamics, UnconvergedSolveReportsStatusAndChangesNothing) {
