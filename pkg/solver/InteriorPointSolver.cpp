@@ -32,12 +32,7 @@ void SolveInfo::accumulateCost(const SolveInfo& later) {
 }
 
 void SolveInfo::accumulate(const SolveInfo& later) {
-  iterations += later.iterations;
-  factorizations += later.factorizations;
-  solves += later.solves;
-  analyseSeconds += later.analyseSeconds;
-  factorizationSeconds += later.factorizationSeconds;
-  solveSeconds += later.solveSeconds;
+  accumulateCost(later);
   residualHistory = later.residualHistory;
   stepLengths = later.stepLengths;
   factorNnz = later.factorNnz;
