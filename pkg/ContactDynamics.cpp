@@ -151,11 +151,9 @@ StepResult ContactDynamics::stepOnce(const Scene& scene) {
       out.closing += J.BN[k] * d[k];
       out.slip += J.BT[k] * d[k];
     }
-    if (as.forceForm && lcp_.compliance.size() > 0 && lcp_.kinStart[b + 1] - lcp_.kinStart[b] == 2) {
-      const auto it = scene.tangentialForces.find(pairKey(out.a, out.b, out.wall));
-      const double qPrev = it == scene.tangentialForces.end() ? 0.0 : it->second;
-      out.elasticSlip = lcp_.compliance[lcp_.kinStart[b] + 1] * (out.q - qPrev) / as.forceScale * as.lengthScale;
-    }
+    if (!as.previousTangential.empty() && lcp_.kinStart[b + 1] - lcp_.kinStart[b] == 2)  // R_t (q - q_prev)
+      out.elasticSlip = lcp_.compliance[lcp_.kinStart[b] + 1] * (out.q - as.previousTangential[c]) /
+                        as.forceScale * as.lengthScale;
     if (out.wall) {  // force on the wall: minus the force on the disc, p n - q t
       const Vec2 t(-pc.normal.y(), pc.normal.x());
       result.wallForces[pc.wall] -= out.p * pc.normal - out.q * t;

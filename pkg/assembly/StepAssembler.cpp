@@ -151,6 +151,7 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
   const int n = static_cast<int>(as.dofScale.size());
   as.mu.resize(contacts.size());
   as.block.assign(contacts.size(), -1);
+  as.previousTangential.clear();
   bool force = form == AssemblyForm::Force;
   for (const PotentialContact& pc : contacts) {
     const double mu = contactFriction(scene, pc, s.model);
@@ -259,6 +260,7 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
     // with dt^2 (StepSettings::tangentialCompliance). The elastic reference q_prev enters the slip's offset:
     // slip - R_t (q - q_prev) = the plastic flow.
     lcp.compliance.setZero(lcp.forces());
+    as.previousTangential.assign(contacts.size(), 0.0);
     // Only the contacts that slide non-associated (nu < mu): the others keep the rigid rule, so nu -> mu
     // approaches the associated answer.
     for (size_t c = 0; c < contacts.size(); ++c) {
@@ -278,7 +280,9 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
       const bool wall = pc.wall >= 0;
       const auto it = scene.tangentialForces.find(
           pairKey(scene.discs[pc.i].id, wall ? scene.walls[pc.wall].id : scene.discs[pc.j].id, wall));
-      if (it != scene.tangentialForces.end()) lcp.c[k0 + 1] -= R * it->second / F;
+      if (it == scene.tangentialForces.end()) continue;
+      as.previousTangential[c] = it->second;
+      lcp.c[k0 + 1] -= R * it->second / F;
     }
   }
 }

@@ -37,6 +37,9 @@ struct StepAssembly {
   std::vector<int> block;                         ///< (contacts) block of the QP, -1 if the contact has no
                                                   ///< free DOF (between prescribed bodies: not enforced)
   bool forceForm = false;                         ///< non-associated sliding: the LCP in the force form
+  /// (contacts, or empty without the tangential spring) the remembered tangential force q_prev [N]
+  /// (Scene::tangentialForces; 0 if none) of the contacts that carry the spring
+  std::vector<double> previousTangential;
 };
 
 /// Contact kinematics of eq. (33): closing du_N = BN . d + cN and slip du_T = BT . d + cT over the local

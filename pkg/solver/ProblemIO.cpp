@@ -339,6 +339,8 @@ void readLcp(const Json& j, StoredProblem& out) {
   pb.f = toVector(numbers(j, "f", n));
   const Json& blocks = field(j, "blocks");
   if (!blocks.is_array()) fail("\"blocks\" must be an array");
+  std::vector<double> compliance;  // per force component, all blocks
+  bool anyCompliance = false;
   for (size_t b = 0; b < blocks.size(); ++b) {
     const Json& o = blocks[b];
     const std::string where = "blocks[" + std::to_string(b) + "]";
@@ -354,26 +356,20 @@ void readLcp(const Json& j, StoredProblem& out) {
       const std::vector<double> B = numbers(o, "B", k * static_cast<long>(d.size()));
       const std::vector<double> phi = numbers(o, "phi", k * r), psi = numbers(o, "psi", k * r);
       const std::vector<int> dofs(d.begin(), d.end());
-      const int blockIndex = pb.addBlock(dofs.data(), static_cast<int>(dofs.size()), B.data(), c.data(),
-                                         static_cast<int>(k), phi.data(), psi.data(), static_cast<int>(r));
-      if (o.contains("compliance")) {  // optional, k values >= 0
-        const std::vector<double> R = numbers(o, "compliance", k);
-        for (double v : R)
-          if (!(v >= 0)) fail("\"compliance\" must be >= 0");
-        if (pb.compliance.size() < pb.forces()) {
-          const long old = pb.compliance.size();
-          pb.compliance.conservativeResize(pb.forces());
-          pb.compliance.segment(old, pb.forces() - old).setZero();
-        }
-        for (long i = 0; i < k; ++i) pb.compliance[pb.kinStart[blockIndex] + i] = R[i];
-      } else if (pb.compliance.size() > 0) {
-        pb.compliance.conservativeResize(pb.forces());
-        pb.compliance.tail(k).setZero();
-      }
+      pb.addBlock(dofs.data(), static_cast<int>(dofs.size()), B.data(), c.data(), static_cast<int>(k),
+                  phi.data(), psi.data(), static_cast<int>(r));
+      // optional, k values >= 0; a block without it is rigid
+      const std::vector<double> R =
+          o.contains("compliance") ? numbers(o, "compliance", k) : std::vector<double>(k, 0.0);
+      for (double v : R)
+        if (!(v >= 0)) fail("\"compliance\" must be >= 0");
+      anyCompliance = anyCompliance || o.contains("compliance");
+      compliance.insert(compliance.end(), R.begin(), R.end());
     } catch (const InputError& e) {
       fail(where + ": " + std::string(e.what()).substr(std::string("problem file: ").size()));
     }
   }
+  if (anyCompliance) pb.compliance = toVector(compliance);
 }
 
 }  // namespace

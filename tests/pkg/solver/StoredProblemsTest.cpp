@@ -79,6 +79,23 @@ TEST(StoredProblems, RoundTripIsBitIdentical) {
     EXPECT_EQ(original.lcp.compliance, back.lcp.compliance) << "nu " << nu;
     if (nu == 0.0) {
       EXPECT_GT(back.lcp.compliance.maxCoeff(), 0.0);
+      // A block without "compliance" is rigid, whichever blocks around it have one.
+      nlohmann::json j;
+      writeProblem(path, original.lcp, s.solver);
+      {
+        std::ifstream in(path);
+        in >> j;
+      }
+      j["blocks"][0].erase("compliance");
+      {
+        std::ofstream out(path);
+        out << j.dump();
+      }
+      const StoredProblem mixed = readProblem(path);
+      std::remove(path.c_str());
+      Eigen::VectorXd expected = original.lcp.compliance;
+      expected.head(original.lcp.kinStart[1]).setZero();
+      EXPECT_EQ(mixed.lcp.compliance, expected);
     }
   }
 }
