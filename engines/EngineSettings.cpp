@@ -3,6 +3,7 @@
 #include "InputError.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -67,6 +68,7 @@ const std::vector<Attribute>& table() {
       plain<double>("mechanismBound", [](EngineSettings& e) -> double& { return e.step.mechanismBound; }),
       plain<double>("dilation", [](EngineSettings& e) -> double& { return e.step.dilation; }),
       plain<double>("tangentialCompliance", [](EngineSettings& e) -> double& { return e.step.tangentialCompliance; }),
+      plain<double>("rollingResistance", [](EngineSettings& e) -> double& { return e.rollingResistance; }),
       plain<int>("maxSplits", [](EngineSettings& e) -> int& { return e.step.maxSplits; }),
       // The contact model from two switches: frictionless wins; otherwise rolling free or locked.
       {"frictionless",
@@ -111,6 +113,9 @@ EngineSettings readEngineSettings(const bp::dict& d) {
   e.step.dt = 1.0;  // replaced by O.dt at every step
   for (const Attribute& a : table())
     if (d.has_key(a.name)) a.read(e, d[a.name]);
+  if (e.rollingResistance > kMaxRollingResistance || std::isnan(e.rollingResistance))
+    throw InputError("rollingResistance = " + std::to_string(e.rollingResistance) +
+                     " is outside its allowed range [0, 100] (or negative: from each body's material)");
   if (!d.has_key("acceptableTolerance"))
     e.step.solver.acceptableTolerance = std::max(e.step.solver.acceptableTolerance, e.step.solver.tolerance);
   return e;

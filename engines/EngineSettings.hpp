@@ -15,6 +15,9 @@ namespace gcd {
 struct EngineSettings {
   StepSettings step;
   std::string exportProblem;  ///< directory for every solve's program (empty: off), docs/problem-format.md
+  /// Rolling resistance eta of every grain and wall, [0, 100]; negative (default): from each body's
+  /// material (CohFrictMat.etaRoll with momentRotationLaw, docs/formulation.md "Rolling resistance").
+  double rollingResistance = -1.0;
 };
 
 /// The settings of an engine dict; absent keys keep the core's defaults (an absent acceptableTolerance is

@@ -44,11 +44,31 @@ double frictionAngle(const bp::object& body, int id) {
   return bp::extract<double>(mat.attr("frictionAngle"));
 }
 
+// Rolling resistance from YADE's material: CohFrictMat.etaRoll when momentRotationLaw is on (its soft law's
+// limit maxRollPl = min(etaRoll_1 r_1, etaRoll_2 r_2)); etaRoll < 0, an elastic moment without limit, reads
+// as relative rolling locked (kMaxRollingResistance). A grain of another material rolls freely (0); a wall
+// of another material does not lower its grain's limit (infinity). `override` >= 0 replaces all of them.
+double rollingResistance(const bp::object& body, int id, double override, bool wall) {
+  const double none = wall ? std::numeric_limits<double>::infinity() : 0.0;
+  if (override >= 0) return wall ? none : override;
+  const bp::object mat = body.attr("mat");
+  if (!PyObject_HasAttrString(mat.ptr(), "etaRoll") || !PyObject_HasAttrString(mat.ptr(), "momentRotationLaw"))
+    return none;
+  if (!bp::extract<bool>(mat.attr("momentRotationLaw"))()) return none;
+  const double eta = bp::extract<double>(mat.attr("etaRoll"));
+  if (eta < 0) return kMaxRollingResistance;
+  if (!(eta <= kMaxRollingResistance))
+    bodyError(id, "material " + className(mat) + " has etaRoll = " + std::to_string(eta) +
+                      ", outside the allowed range [0, 100] (or negative: relative rolling locked)");
+  return eta;
+}
+
 }  // namespace
 
 YadeStepper::YadeStepper(const bp::dict& d) {
   const EngineSettings e = readEngineSettings(d);
   settings_ = e.step;
+  rollingOverride_ = e.rollingResistance;
   exportDirectory_ = e.exportProblem;
   validateSettings(settings_);
 }
@@ -109,9 +129,10 @@ struct PendingWall {
   bool forceControlled;
   double force;  // along +axis
   double mass;
+  double rollingResistance;
 };
 
-PendingWall readWall(const bp::object& b, const bp::object& forces, int id) {
+PendingWall readWall(const bp::object& b, const bp::object& forces, int id, double override) {
   const bp::object shape = b.attr("shape");
   const bp::object state = b.attr("state");
   const int axis = bp::extract<int>(shape.attr("axis"));
@@ -121,7 +142,7 @@ PendingWall readWall(const bp::object& b, const bp::object& forces, int id) {
   const Vector3 f = bp::extract<Vector3>(forces.attr("f")(id));
   return {id, axis, bp::extract<int>(shape.attr("sense")), state, bp::extract<Vector3>(state.attr("pos")),
           bp::extract<Vector3>(state.attr("vel")), frictionAngle(b, id), free, f[axis],
-          bp::extract<double>(state.attr("mass"))};
+          bp::extract<double>(state.attr("mass")), rollingResistance(b, id, override, true)};
 }
 
 // The wall's sense: its own, or for sense 0 the side the grains (positions along its axis) are on.
@@ -137,7 +158,7 @@ int wallSense(const PendingWall& pw, const std::vector<double>& along, const cha
 // Walks the bodies: calls sphere(body, id, shape, state) for Sphere bodies and collects the walls; anything
 // else is an error naming the body.
 template <class OnSphere>
-std::vector<PendingWall> readBodies(const bp::object& O, OnSphere sphere) {
+std::vector<PendingWall> readBodies(const bp::object& O, double rollingOverride, OnSphere sphere) {
   if (bp::extract<bool>(O.attr("periodic")))
     throw InputError("the scene is periodic (O.periodic = True): periodic cells are not supported yet");
   const bp::object bodies = O.attr("bodies");
@@ -155,7 +176,7 @@ std::vector<PendingWall> readBodies(const bp::object& O, OnSphere sphere) {
     if (kind == "Sphere")
       sphere(b, id, shape, b.attr("state"), forces);
     else if (kind == "Wall")
-      walls.push_back(readWall(b, forces, id));
+      walls.push_back(readWall(b, forces, id, rollingOverride));
     else
       bodyError(id, "shape " + kind + " is not supported (gcd handles Sphere and Wall)");
   }
@@ -170,7 +191,7 @@ void YadeStepper::readDiscs(const bp::object& O) {
   grainBodies_.clear();
   wallBodies_.clear();
   const std::vector<PendingWall> walls =
-      readBodies(O, [&](const bp::object& b, int id, const bp::object& shape, const bp::object& state,
+      readBodies(O, rollingOverride_, [&](const bp::object& b, int id, const bp::object& shape, const bp::object& state,
                         const bp::object& forces) {
         const std::string blocked = blockedOf(state);
         const auto has = [&](char c) { return blocked.find(c) != std::string::npos; };
@@ -191,6 +212,7 @@ void YadeStepper::readDiscs(const bp::object& O) {
         d.force = Vec2(f.x(), f.y());
         d.torque = t.z();
         d.frictionAngle = frictionAngle(b, id);
+        d.rollingResistance = rollingResistance(b, id, rollingOverride_, false);
         d.blocked = static_cast<std::uint8_t>((has('x') ? kDofX : 0) | (has('y') ? kDofY : 0) |
                                               (has('Z') ? kDofRot : 0));
         if (d.blocked == kDofAll && !(d.mass > 0)) {  // a kinematic body: its mass never enters the step
@@ -212,6 +234,7 @@ void YadeStepper::readDiscs(const bp::object& O) {
     w.normal[pw.axis] = sense;
     w.vel = Vec2(pw.vel.x(), pw.vel.y());
     w.frictionAngle = pw.friction;
+    w.rollingResistance = pw.rollingResistance;
     w.forceControlled = pw.forceControlled;
     w.force = pw.force * sense;  // along the inward normal
     w.mass = pw.forceControlled ? std::max(pw.mass, 0.0) : 0.0;
@@ -226,7 +249,7 @@ void YadeStepper::readSpheres(const bp::object& O) {
   grainBodies_.clear();
   wallBodies_.clear();
   const std::vector<PendingWall> walls =
-      readBodies(O, [&](const bp::object& b, int id, const bp::object& shape, const bp::object& state,
+      readBodies(O, rollingOverride_, [&](const bp::object& b, int id, const bp::object& shape, const bp::object& state,
                         const bp::object& forces) {
         const std::string blocked = blockedOf(state);
         Sphere sp;
@@ -241,6 +264,7 @@ void YadeStepper::readSpheres(const bp::object& O) {
         sp.force = bp::extract<Vector3>(forces.attr("f")(id));
         sp.torque = bp::extract<Vector3>(forces.attr("t")(id));
         sp.frictionAngle = frictionAngle(b, id);
+        sp.rollingResistance = rollingResistance(b, id, rollingOverride_, false);
         for (int k = 0; k < 6; ++k)
           if (blocked.find("xyzXYZ"[k]) != std::string::npos) sp.blocked |= static_cast<std::uint8_t>(1 << k);
         if (sp.blocked == kSphereDofAll) {  // a kinematic body: its mass and inertia never enter
@@ -268,6 +292,7 @@ void YadeStepper::readSpheres(const bp::object& O) {
     w.normal[pw.axis] = sense;
     w.vel = pw.vel;
     w.frictionAngle = pw.friction;
+    w.rollingResistance = pw.rollingResistance;
     w.forceControlled = pw.forceControlled;
     w.force = pw.force * sense;
     w.mass = pw.forceControlled ? std::max(pw.mass, 0.0) : 0.0;
@@ -461,6 +486,9 @@ bp::list YadeStepper::contacts() const {
       d["q"] = c.q;
       d["slip"] = c.slip;
       d["elasticSlip"] = c.elasticSlip;
+      d["m"] = c.m;
+      d["rolling"] = c.rolling;
+      d["rollingLimit"] = c.rollingLimit;
       out.append(d);
     }
   } else {
@@ -468,6 +496,9 @@ bp::list YadeStepper::contacts() const {
       bp::dict d = contactDict(c);
       d["q"] = tuple(c.q);
       d["slip"] = tuple(c.slip);
+      d["m"] = tuple(c.m);
+      d["rolling"] = tuple(c.rolling);
+      d["rollingLimit"] = c.rollingLimit;
       out.append(d);
     }
   }

@@ -59,6 +59,7 @@ class YadeStepper {
   void writeSpheres();
 
   StepSettings settings_;
+  double rollingOverride_ = -1.0;  ///< EngineSettings::rollingResistance
   std::string exportDirectory_;  ///< the exportProblem attribute: every solve's program is written there
   std::unique_ptr<ContactDynamics> discs_;    ///< created at the first 2D step
   std::unique_ptr<SphereDynamics> spheres_;   ///< created at the first 3D step

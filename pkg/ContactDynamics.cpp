@@ -99,15 +99,17 @@ StepResult ContactDynamics::stepOnce(const Scene& scene) {
   const Eigen::VectorXd& y = solvedUnknowns(as);
 
   // Contacts (scaled): displacement form p = lambda+ + lambda-, q = mu (lambda+ - lambda-) (docs/formulation.md);
-  // force form p, q = sigma. Kinematics of eq. (33).
-  const auto scaledForce = [&](size_t c, double& p, double& q) {
+  // force form p, q (, m) = sigma. Kinematics of eq. (33).
+  const auto scaledForce = [&](size_t c, double& p, double& q, double* m = nullptr) {
     const int b = as.block[c];
     if (as.forceForm) {
-      const int k0 = lcp_.kinStart[b];
+      const int k0 = lcp_.kinStart[b], k = lcp_.kinStart[b + 1] - k0;
       p = lcpSolution_.sigma[k0];
-      q = lcp_.kinStart[b + 1] - k0 == 2 ? lcpSolution_.sigma[k0 + 1] : 0.0;
+      q = k >= 2 ? lcpSolution_.sigma[k0 + 1] : 0.0;
+      if (m) *m = k == 3 ? lcpSolution_.sigma[k0 + 2] : 0.0;
       return;
     }
+    if (m) *m = 0.0;
     const Eigen::VectorXd& lambda = conicSolution_.z;
     const int r = conic_.rowStart[b];
     const bool two = conic_.rowStart[b + 1] - r == 2;
@@ -139,10 +141,12 @@ StepResult ContactDynamics::stepOnce(const Scene& scene) {
     out.mu = as.mu[c];
     const int b = as.block[c];
     if (!solved || b < 0) continue;
-    double pScaled, qScaled;
-    scaledForce(c, pScaled, qScaled);
+    double pScaled, qScaled, mScaled;
+    scaledForce(c, pScaled, qScaled, &mScaled);
     out.p = as.forceScale * pScaled;
     out.q = as.forceScale * qScaled;
+    out.m = as.forceScale * as.lengthScale * mScaled;
+    out.rollingLimit = as.rollingLimit[c];
     const ContactJacobian J = contactJacobian(scene, pc, as);
     const std::array<double, 6> d = contactDisplacements(pc, as, y);
     out.closing = J.cN;
@@ -150,8 +154,9 @@ StepResult ContactDynamics::stepOnce(const Scene& scene) {
     for (int k = 0; k < J.ndofs; ++k) {
       out.closing += J.BN[k] * d[k];
       out.slip += J.BT[k] * d[k];
+      if (!(out.wall && k == 3)) out.rolling += J.BR[k] * d[k];
     }
-    if (!as.previousTangential.empty() && lcp_.kinStart[b + 1] - lcp_.kinStart[b] == 2)  // R_t (q - q_prev)
+    if (!as.previousTangential.empty() && lcp_.kinStart[b + 1] - lcp_.kinStart[b] >= 2)  // R_t (q - q_prev)
       out.elasticSlip = lcp_.compliance[lcp_.kinStart[b] + 1] * (out.q - as.previousTangential[c]) /
                         as.forceScale * as.lengthScale;
     if (out.wall) {  // force on the wall: minus the force on the disc, p n - q t

@@ -41,9 +41,14 @@ void checkFlowRule(double dilation, Result& result) {
     const double inside = std::max(0.0, c.mu * c.p - magnitude(c.q)) / pMax;
     // ... and a slip against the force (friction dissipates: q . slip >= 0).
     const double against = std::max(0.0, -dot(c.q, plastic)) / (pMax * L);
-    result.flowRuleResidual =
-        std::max(result.flowRuleResidual, c.p / pMax * std::abs(open) + inside * slip / L + against);
+    // Rolling resistance: relative rolling only at the moment's limit, and against the moment.
+    const double roll = magnitude(c.rolling);
+    const double rollInside = c.rollingLimit > 0 ? std::max(0.0, c.rollingLimit * c.p - magnitude(c.m)) / pMax : 0.0;
+    const double rollAgainst = std::max(0.0, -dot(c.m, c.rolling)) / (pMax * L);
+    result.flowRuleResidual = std::max(result.flowRuleResidual, c.p / pMax * std::abs(open) + inside * slip / L +
+                                                                    against + rollInside * roll / L + rollAgainst);
     result.coneResidual = std::max(result.coneResidual, (magnitude(c.q) - c.mu * c.p) / pMax);
+    result.coneResidual = std::max(result.coneResidual, (magnitude(c.m) - c.rollingLimit * c.p) / (pMax * L));
   }
 }
 

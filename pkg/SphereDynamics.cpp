@@ -63,6 +63,13 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene) {
   const auto t0 = Clock::now();
   const StepSettings& s = settings_;
   validateScene(scene);
+  if (s.model == ContactModel::Rolling)
+    for (const Sphere& sp : scene.spheres)
+      if (sp.rollingResistance > 0)
+        throw InputError("sphere " + std::to_string(sp.id) + ": rollingResistance = " +
+                         std::to_string(sp.rollingResistance) +
+                         " is outside the range available for 3D spheres, {0}: rolling resistance is 2D only so "
+                         "far; run with rollingResistance=0 (engine attribute) to roll freely");
   SphereStepResult result;
 
   const auto tc = Clock::now();

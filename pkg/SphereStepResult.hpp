@@ -27,6 +27,12 @@ struct SphereContactResult {
   double closing = 0.0;       ///< normal closing displacement over the step
   Vec3 slip{0.0, 0.0, 0.0};   ///< tangential slip of the contact point over the step (a relative to b)
   Vec3 elasticSlip{0.0, 0.0, 0.0};  ///< always 0 (no tangential spring in 3D yet)
+  /// Rolling resistance (Sphere::rollingResistance): the limit per unit normal force [m], the rolling moment
+  /// m (perpendicular to the normal) [N m], |m| <= rollingLimit p, acting -m on a and +m on b (a plane's
+  /// sphere: -m), and the relative rolling, the part of dphi_a - dphi_b perpendicular to the normal.
+  double rollingLimit = 0.0;
+  Vec3 m{0.0, 0.0, 0.0};
+  Vec3 rolling{0.0, 0.0, 0.0};
   ContactState state = ContactState::Open;
 };
 

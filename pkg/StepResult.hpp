@@ -34,6 +34,12 @@ struct ContactResult {
   /// The tangential spring's part of slip (StepSettings::tangentialCompliance): R_t (q - q_prev); the rest
   /// is the plastic flow, which dilates by nu. 0 when rigid.
   double elasticSlip = 0.0;
+  /// Rolling resistance (Disc::rollingResistance): the limit per unit normal force [m], the rolling moment
+  /// m [N m], |m| <= rollingLimit p, acting -m on disc a and +m on b (a wall's disc: -m), and the relative
+  /// rolling dphi_a - dphi_b over the step (a wall: dphi_a), which m opposes (m rolling >= 0).
+  double rollingLimit = 0.0;
+  double m = 0.0;
+  double rolling = 0.0;
   ContactState state = ContactState::Open;
 };
 

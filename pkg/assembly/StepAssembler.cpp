@@ -28,6 +28,14 @@ double contactFriction(const Scene& scene, const PotentialContact& c, ContactMod
   return std::tan(std::min(phiA, phiB));
 }
 
+double contactRollingLimit(const Scene& scene, const PotentialContact& c, ContactModel model) {
+  if (model != ContactModel::Rolling || contactFriction(scene, c, model) <= 0) return 0.0;
+  const Disc& a = scene.discs[c.i];
+  if (c.wall >= 0) return std::min(a.rollingResistance, scene.walls[c.wall].rollingResistance) * a.radius;
+  const Disc& b = scene.discs[c.j];
+  return std::min(a.rollingResistance * a.radius, b.rollingResistance * b.radius);
+}
+
 ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, const StepAssembly& assembly) {
   ContactJacobian J;
   const Vec2& n = c.normal;
@@ -41,6 +49,7 @@ ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, c
     J.ndofs = controlled ? 4 : 3;
     J.BN = {-n.x(), -n.y(), 0.0, controlled ? 1.0 : 0.0, 0, 0};
     J.BT = {t.x(), t.y(), -a.radius, 0, 0, 0};
+    J.BR = {0, 0, 1.0, 0, 0, 0};
     J.cN = n.dot(dc);
     J.cT = -t.dot(dc);
     return J;
@@ -50,6 +59,7 @@ ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, c
   J.ndofs = 6;
   J.BN = {n.x(), n.y(), 0.0, -n.x(), -n.y(), 0.0};
   J.BT = {t.x(), t.y(), a.radius, -t.x(), -t.y(), b.radius};
+  J.BR = {0, 0, 1.0, 0, 0, -1.0};
   return J;
 }
 
@@ -150,12 +160,14 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
   // plus the static regularisation epsilon (StepSettings::staticRegularization).
   const int n = static_cast<int>(as.dofScale.size());
   as.mu.resize(contacts.size());
+  as.rollingLimit.resize(contacts.size());
   as.block.assign(contacts.size(), -1);
   as.previousTangential.clear();
   bool force = form == AssemblyForm::Force;
-  for (const PotentialContact& pc : contacts) {
-    const double mu = contactFriction(scene, pc, s.model);
-    force = force || (s.dilation >= 0 && mu > 0 && s.dilation < mu);
+  for (size_t c = 0; c < contacts.size(); ++c) {
+    const double mu = contactFriction(scene, contacts[c], s.model);
+    as.rollingLimit[c] = contactRollingLimit(scene, contacts[c], s.model);
+    force = force || (s.dilation >= 0 && mu > 0 && s.dilation < mu) || as.rollingLimit[c] > 0;
   }
   as.forceForm = force;
   conic.reset(force ? 0 : n);
@@ -198,8 +210,11 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
   // LcpProblem.hpp instead: per contact the forces (p, q), the kinematic rows (BN, BT) and the rows
   //     q - mu p <= 0, -q - mu p <= 0 (flow (-nu, +-1): the normal gap opens by nu |slip|), -p <= 0,
   // the last one closing the problem at nu = 0 (paper 4.1) and harmless above (|q| <= mu p implies it).
+  // With rolling resistance a third component, the moment m (scaled by F L) against the relative rolling
+  // BR (radians), and the rows m - rho p <= 0, -m - rho p <= 0 with flow (0, 0, +-1): the moment does not
+  // open the contact (docs/formulation.md, "Rolling resistance").
   int dofs[6];
-  double bn[6], bt[6];
+  double bn[6], bt[6], br[6];
   for (size_t c = 0; c < contacts.size(); ++c) {
     const PotentialContact& pc = contacts[c];
     const double mu = contactFriction(scene, pc, s.model);
@@ -207,8 +222,10 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
     as.mu[c] = mu;
     const ContactJacobian J = contactJacobian(scene, pc, as);
     const bool friction = mu > 0;
-    double cN = J.cN, cT = J.cT;  // closing and slip of the prescribed motion
+    const bool rolling = as.rollingLimit[c] > 0;
+    double cN = J.cN, cT = J.cT, cR = 0.0;  // closing, slip and rolling of the prescribed motion
     int nfree = 0;
+    bool freeRolling = false;  // some unknown rotates the contact (else no moment can act)
     for (int k = 0; k < J.ndofs; ++k) {
       const bool wallDof = pc.wall >= 0 && k == 3;
       const int disc = k < 3 ? pc.i : pc.j;
@@ -217,25 +234,36 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
         const double presc = as.prescribed[disc][k % 3];
         cN += J.BN[k] * presc;
         cT += J.BT[k] * presc;
+        if (!wallDof) cR += J.BR[k] * presc;
         continue;
       }
-      if (J.BN[k] == 0.0 && (!friction || J.BT[k] == 0.0)) continue;
+      if (J.BN[k] == 0.0 && (!friction || J.BT[k] == 0.0) && (!rolling || J.BR[k] == 0.0)) continue;
       const double sc = as.dofScale[u] / L;
       dofs[nfree] = u;
       bn[nfree] = J.BN[k] * sc;
       bt[nfree] = friction ? J.BT[k] * sc : 0.0;
+      br[nfree] = rolling && !wallDof ? J.BR[k] * as.dofScale[u] : 0.0;
+      freeRolling = freeRolling || br[nfree] != 0.0;
       ++nfree;
     }
     if (nfree == 0) continue;
+    if (rolling && !freeRolling) as.rollingLimit[c] = 0.0;
     if (force) {
-      double rowsB[12];
+      double rowsB[18];
       for (int k = 0; k < nfree; ++k) {
         rowsB[k] = bn[k];
         rowsB[nfree + k] = bt[k];
+        rowsB[2 * nfree + k] = br[k];
       }
-      // kinematics: (closing - gap, slip) = B y - c
-      const double offsets[2] = {(pc.gap - cN) / L, -cT / L};
-      if (friction) {
+      // kinematics: (closing - gap, slip, rolling) = B y - c
+      const double offsets[3] = {(pc.gap - cN) / L, -cT / L, -cR};
+      if (friction && as.rollingLimit[c] > 0) {
+        const double rho = as.rollingLimit[c] / L;
+        // k x r row-major: N row, T row, R row; rows: slide +, slide -, p >= 0, roll +, roll -
+        const double phi[15] = {-mu, -mu, -1.0, -rho, -rho, 1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0};
+        const double psi[15] = {-nu, -nu, -1.0, 0.0, 0.0, 1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0};
+        as.block[c] = lcp.addBlock(dofs, nfree, rowsB, offsets, 3, phi, psi, 5);
+      } else if (friction) {
         const double phi[6] = {-mu, -mu, -1.0, 1.0, -1.0, 0.0};  // k x r row-major: N row, then T row
         const double psi[6] = {-nu, -nu, -1.0, 1.0, -1.0, 0.0};
         as.block[c] = lcp.addBlock(dofs, nfree, rowsB, offsets, 2, phi, psi, 3);
@@ -265,7 +293,8 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
     // approaches the associated answer.
     for (size_t c = 0; c < contacts.size(); ++c) {
       const int b = as.block[c];
-      if (b < 0 || lcp.kinStart[b + 1] - lcp.kinStart[b] != 2 || !(s.dilation < as.mu[c])) continue;
+      if (b < 0 || lcp.kinStart[b + 1] - lcp.kinStart[b] < 2 || !(s.dilation >= 0 && s.dilation < as.mu[c]))
+        continue;
       const int k0 = lcp.kinStart[b], nd = lcp.dofStart[b + 1] - lcp.dofStart[b];
       const double* B = &lcp.kin[lcp.kinValueStart[b]];
       double w = 0.0;

@@ -34,6 +34,10 @@ struct StepAssembly {
                                                   ///< its tangential part only)
   std::vector<int> wallUnknown;                   ///< (walls) unknown of the normal displacement, or -1
   std::vector<double> mu;                         ///< (contacts) friction coefficient used
+  /// (contacts) rolling-moment limit per unit normal force, min(eta_a r_a, eta_b r_b) [m] (a wall:
+  /// min(eta_disc, eta_wall) r_disc); 0 when rolling is free. A contact with a limit has a third force
+  /// component, its rolling moment m, with |m| <= limit p.
+  std::vector<double> rollingLimit;
   std::vector<int> block;                         ///< (contacts) block of the QP, -1 if the contact has no
                                                   ///< free DOF (between prescribed bodies: not enforced)
   bool forceForm = false;                         ///< non-associated sliding: the LCP in the force form
@@ -48,6 +52,8 @@ struct ContactJacobian {
   int ndofs = 0;  ///< 6 disc-disc; disc-wall 3, or 4 with the normal displacement of a force-controlled wall
   std::array<double, 6> BN{};
   std::array<double, 6> BT{};
+  /// Relative rolling dphi_i - dphi_j (a wall: dphi_i), the work conjugate of the rolling moment.
+  std::array<double, 6> BR{};
   double cN = 0.0;
   double cT = 0.0;
 };
@@ -57,8 +63,14 @@ ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, c
 /// mu = tan(min(phi_a, phi_b)) (YADE's FrictMat rule), 0 for ContactModel::Frictionless.
 double contactFriction(const Scene& scene, const PotentialContact& c, ContactModel model);
 
+/// The rolling-moment limit per unit normal force [m]: min(eta_a r_a, eta_b r_b) (YADE's maxRollPl of
+/// Ip2_CohFrictMat_CohFrictMat_CohFrictPhys), a wall contact min(eta_disc, eta_wall) r_disc; 0 unless the
+/// model is ContactModel::Rolling and the contact has friction (mu > 0).
+double contactRollingLimit(const Scene& scene, const PotentialContact& c, ContactModel model);
+
 enum class AssemblyForm {
-  Auto,   ///< the displacement-form QP, or the force-form LCP when some contact has nu < mu
+  Auto,   ///< the displacement-form QP, or the force-form LCP when some contact has nu < mu or a rolling
+          ///< resistance (its moment does not dilate the contact: not a QP)
   Force,  ///< the force form even when nu = mu everywhere (the associated QP through the LCP path)
 };
 

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace gcd {
@@ -41,6 +42,8 @@ struct Sphere {
   Vec3 force{0.0, 0.0, 0.0};    ///< external force over the step (gravity is added from StepSettings)
   Vec3 torque{0.0, 0.0, 0.0};   ///< external torque, global frame
   double frictionAngle = 0.0;   ///< [rad], in [0, pi/2)
+  /// Rolling resistance eta >= 0 (as Disc::rollingResistance). 0: rolling free.
+  double rollingResistance = 0.0;
   std::uint8_t blocked = 0;     ///< OR of SphereDofBit
 };
 
@@ -53,6 +56,8 @@ struct Plane {
   Vec3 normal{0.0, 0.0, 1.0};     ///< inward normal (normalised by the step; must be non-zero)
   Vec3 vel{0.0, 0.0, 0.0};        ///< prescribed velocity (force-controlled: only its tangential part)
   double frictionAngle = 0.0;     ///< [rad], in [0, pi/2)
+  /// As Wall::rollingResistance (infinite: the plane does not lower the sphere's own limit).
+  double rollingResistance = std::numeric_limits<double>::infinity();
   bool forceControlled = false;   ///< normal displacement is an unknown, driven by `force`
   double force = 0.0;             ///< force-controlled: force along the normal, > 0 pushing into the domain
   double mass = 0.0;              ///< force-controlled, dynamic mode: mass of the platen (0: massless), >= 0

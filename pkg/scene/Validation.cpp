@@ -60,6 +60,10 @@ void requireFrictionAngle(const std::string& who, double phi) {
   if (!(phi >= 0.0 && phi < kPi / 2)) fail(who, "frictionAngle", phi, "[0, pi/2)");
 }
 
+void requireRollingResistance(const std::string& who, double eta) {
+  if (!(eta >= 0.0 && eta <= kMaxRollingResistance)) fail(who, "rollingResistance", eta, "[0, 100]");
+}
+
 // A wall's point, normal, velocity, friction, force and mass (2D and 3D alike).
 template <class WallT>
 void validateWall(const WallT& wall, const std::string& who) {
@@ -69,6 +73,7 @@ void validateWall(const WallT& wall, const std::string& who) {
   const double len = wall.normal.norm();
   if (!(len > 0)) fail(who, "|normal|", len, "(0, inf)");
   requireFrictionAngle(who, wall.frictionAngle);
+  if (!(wall.rollingResistance >= 0)) fail(who, "rollingResistance", wall.rollingResistance, "[0, inf]");
   requireFinite(who, "force", wall.force);
   if (!(std::isfinite(wall.mass) && wall.mass >= 0)) fail(who, "mass", wall.mass, "[0, inf)");
 }
@@ -156,6 +161,7 @@ void validateScene(const Scene& scene) {
     if (!(std::isfinite(d.mass) && d.mass > 0)) fail(who, "mass", d.mass, "(0, inf)");
     if (!(std::isfinite(d.inertia) && d.inertia > 0)) fail(who, "inertia", d.inertia, "(0, inf)");
     requireFrictionAngle(who, d.frictionAngle);
+    requireRollingResistance(who, d.rollingResistance);
     if (d.blocked > kDofAll) fail(who, "blocked", d.blocked, "[0, 7] (bits x=1, y=2, rotation=4)");
   }
   for (int w = 0; w < static_cast<int>(scene.walls.size()); ++w) validateWall(scene.walls[w], wallName(scene, w));
@@ -182,6 +188,7 @@ void validateScene(const SphereScene& scene) {
     if (!(std::isfinite(sp.mass) && sp.mass > 0)) fail(who, "mass", sp.mass, "(0, inf)");
     if (!(std::isfinite(sp.inertia) && sp.inertia > 0)) fail(who, "inertia", sp.inertia, "(0, inf)");
     requireFrictionAngle(who, sp.frictionAngle);
+    requireRollingResistance(who, sp.rollingResistance);
     if (sp.blocked > kSphereDofAll)
       fail(who, "blocked", sp.blocked, "[0, 63] (bits x=1, y=2, z=4, rotations about x, y, z = 8, 16, 32)");
   }

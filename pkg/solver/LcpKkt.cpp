@@ -35,7 +35,59 @@ void LcpKkt::prepare(SolveInfo& info) {
   for (Eigen::VectorXd* v : {&rk_, &r2_, &e2_, &xr_, &by_, &csig_, &dsig_, &keepDsig_, &bestSig_}) v->setZero(k);
 }
 
-// W_b = Psi_b diag(d) Phi_b' and X_b = (W_b + rho I)^{-1} of every block (k_b <= 2).
+namespace {
+
+// (Psi D Phi' + diag(rho))^{-1} of a 3-component block (p, q and a rolling moment), row-major into x, by
+// Cauchy-Binet on the rows augmented with the three unit rows of weight rho_i: A = sum_r w_r psi_r phi_r',
+// det A = sum over row triples T of w_T det[psi_T] det[phi_T], and each 2 x 2 minor likewise over row pairs,
+// so that no product of two huge weights is ever subtracted from another (see the 2-component case).
+void inverse3(const double* d, const double* ps, const double* ph, int nr, const double* rho, double* x) {
+  constexpr int kMaxRows = LcpProblem::kMaxRows3 + 3;
+  double w[kMaxRows], u[kMaxRows][3], v[kMaxRows][3];  // weight, psi_r, phi_r of the augmented rows
+  int n = 0;
+  for (int r = 0; r < nr; ++r) {  // nr <= LcpProblem::kMaxRows3 (addBlock)
+    if (d[r] == 0.0) continue;
+    w[n] = d[r];
+    for (int i = 0; i < 3; ++i) {
+      u[n][i] = ps[i * nr + r];
+      v[n][i] = ph[i * nr + r];
+    }
+    ++n;
+  }
+  for (int i = 0; i < 3; ++i, ++n) {
+    w[n] = rho[i];
+    for (int j = 0; j < 3; ++j) u[n][j] = v[n][j] = i == j ? 1.0 : 0.0;
+  }
+  // minor[i][j]: det of A without row i and column j; the remaining rows / columns of i are (i+1)%3,
+  // (i+2)%3 in cyclic order, which makes cofactor C_ij = minor (the cyclic order carries the sign).
+  double minor[3][3] = {};
+  double det = 0.0;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      double du[3], dv[3];
+      for (int i = 0; i < 3; ++i) {
+        const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+        du[i] = u[a][i1] * u[b][i2] - u[a][i2] * u[b][i1];
+        dv[i] = v[a][i1] * v[b][i2] - v[a][i2] * v[b][i1];
+      }
+      const double wab = w[a] * w[b];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) minor[i][j] += wab * du[i] * dv[j];
+      for (int c = b + 1; c < n; ++c) {
+        // det[u_a u_b u_c] = u_c . (u_a x u_b), the cross product's components being du in cyclic order
+        const double tu = u[c][0] * du[0] + u[c][1] * du[1] + u[c][2] * du[2];
+        const double tv = v[c][0] * dv[0] + v[c][1] * dv[1] + v[c][2] * dv[2];
+        det += wab * w[c] * tu * tv;
+      }
+    }
+  // A^{-1} = adj(A) / det, adj(A)_{ji} = C_ij.
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) x[j * 3 + i] = minor[i][j] / det;
+}
+
+}  // namespace
+
+// W_b = Psi_b diag(d) Phi_b' and X_b = (W_b + rho I)^{-1} of every block (k_b <= 3).
 void LcpKkt::blockInverses(const Eigen::VectorXd& d) {
   const LcpProblem& pb = *pb_;
   const double rho = settings_.dualRegularization;
@@ -53,6 +105,14 @@ void LcpKkt::blockInverses(const Eigen::VectorXd& d) {
       }
     const int k0 = pb.kinStart[b];
     const bool compliant = pb.compliance.size() > 0;
+    if (k == 3) {
+      double rhoK[3];
+      for (int i = 0; i < 3; ++i) rhoK[i] = rho + (compliant ? pb.compliance[k0 + i] : 0.0);
+      inverse3(&d[r0], ps, ph, nr, rhoK, x);
+      if (compliant)
+        for (int i = 0; i < 3; ++i) w[i * 3 + i] += pb.compliance[k0 + i];
+      continue;
+    }
     const double rho0 = rho + (compliant ? pb.compliance[k0] : 0.0);
     if (k == 1) {
       x[0] = 1.0 / (w[0] + rho0);
@@ -98,7 +158,7 @@ void LcpKkt::assemble(const CompositeCone&, const Eigen::VectorXd* s, const Eige
     const int k = pb.kinStart[b + 1] - pb.kinStart[b];
     const double* B = &pb.kin[pb.kinValueStart[b]];
     const double* x = &xValues_[wStart_[b]];
-    double xb[2 * LcpProblem::kMaxDofs];
+    double xb[LcpProblem::kMaxForces * LcpProblem::kMaxDofs];
     for (int a = 0; a < k; ++a)
       for (int j = 0; j < nd; ++j) {
         double v = 0.0;

@@ -8,9 +8,9 @@
 //                  kappa dz + z dkappa = -d.
 // dz and dkappa are eliminated row by row, dkappa = (-d + kappa r_F + kappa Phi' dsig) / z, which leaves
 //     [H  B'; B  -W] (dy, dsig) = (-r_d, -r_k + Psi (kappa r_F - d) / z),   W = Psi diag(kappa / z) Phi',
-// a k_b x k_b block per contact (k_b <= 2), unsymmetric when Psi != Phi. Its regularised inverse
-// (W + rho I)^{-1} is formed block by block (a Cauchy-Binet determinant: a sliding contact's W is rank-one
-// dominated and a e - b c would cancel to noise), and K = H + sum_b B_b' (W_b + rho I)^{-1} B_b is
+// a k_b x k_b block per contact (k_b <= 3), unsymmetric when Psi != Phi. Its regularised inverse
+// (W + rho I)^{-1} is formed block by block (Cauchy-Binet determinants and minors: a sliding contact's W is
+// rank-one dominated and a e - b c would cancel to noise), and K = H + sum_b B_b' (W_b + rho I)^{-1} B_b is
 // factorised by a sparse LU (KLU, or dense for tests), refined against the unregularised W.
 #pragma once
 

@@ -27,7 +27,11 @@ void LcpProblem::reset(int unknowns) {
 
 int LcpProblem::addBlock(const int* blockDofs, int ndofs, const double* b, const double* offsets, int k,
                          const double* phiCols, const double* psiCols, int nrows) {
-  if (k < 1 || k > 2) throw std::invalid_argument("LcpProblem::addBlock: a block has one or two force components");
+  if (k < 1 || k > kMaxForces)
+    throw std::invalid_argument("LcpProblem::addBlock: a block has one to three force components");
+  if (k == 3 && nrows > kMaxRows3)
+    throw std::invalid_argument("LcpProblem::addBlock: a block of three force components has at most " +
+                                std::to_string(kMaxRows3) + " rows, got " + std::to_string(nrows));
   if (ndofs > kMaxDofs)
     throw std::invalid_argument("LcpProblem::addBlock: a block has at most " + std::to_string(kMaxDofs) +
                                 " unknowns, got " + std::to_string(ndofs));

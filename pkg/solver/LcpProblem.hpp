@@ -2,7 +2,7 @@
 // interior-point loop as the conic QP through its own KKT system (LcpKkt).
 //
 // Each block (a contact) has k_b force components sigma_b (p, q of a 2D contact: k_b = 2; p alone when
-// frictionless) with their kinematic rows B_b (k_b x dofs_b, row-major at kin[kinValueStart[b]]) and offsets
+// frictionless; p, q and the rolling moment m with rolling resistance: k_b = 3) with their kinematic rows B_b (k_b x dofs_b, row-major at kin[kinValueStart[b]]) and offsets
 // c_b, and r_b complementarity rows (rowStart) with force-constraint columns phi_r and flow columns psi_r
 // (k_b x r_b, row-major at phi/psi[flowValueStart[b]]):
 //     equilibrium      H y - f + B' sigma = 0
@@ -23,7 +23,9 @@
 namespace gcd {
 
 struct LcpProblem {
-  static constexpr int kMaxDofs = 64;  ///< largest number of unknowns of one block
+  static constexpr int kMaxDofs = 64;    ///< largest number of unknowns of one block
+  static constexpr int kMaxForces = 3;   ///< largest number of force components of one block
+  static constexpr int kMaxRows3 = 13;   ///< largest number of complementarity rows of a 3-component block
 
   int n = 0;             ///< unknowns
   Eigen::VectorXd H;     ///< (n) diagonal of the Hessian, >= 0
@@ -51,9 +53,10 @@ struct LcpProblem {
 
   /// Starts an empty problem with n unknowns (H, f zero; no blocks).
   void reset(int unknowns);
-  /// Appends a block: `k` (1 or 2) force components with kinematic rows `b` (k x ndofs) and offsets
+  /// Appends a block: `k` (1 to 3) force components with kinematic rows `b` (k x ndofs) and offsets
   /// `offsets`, `nrows` complementarity rows with columns `phiCols`, `psiCols` (k x nrows). Returns its index.
-  /// @throws std::invalid_argument unless k is 1 or 2 and ndofs <= kMaxDofs.
+  /// @throws std::invalid_argument unless 1 <= k <= kMaxForces, ndofs <= kMaxDofs and, for k = 3,
+  /// nrows <= kMaxRows3.
   int addBlock(const int* blockDofs, int ndofs, const double* b, const double* offsets, int k,
                const double* phiCols, const double* psiCols, int nrows);
 

@@ -352,7 +352,11 @@ void readLcp(const Json& j, StoredProblem& out) {
       if (static_cast<long>(d.size()) > LcpProblem::kMaxDofs)
         fail("\"dofs\" has " + std::to_string(d.size()) + " unknowns, at most " +
              std::to_string(LcpProblem::kMaxDofs) + " are supported");
-      if (k < 1 || k > 2) fail("\"c\" has " + std::to_string(k) + " force components, expected 1 or 2");
+      if (k < 1 || k > LcpProblem::kMaxForces)
+        fail("\"c\" has " + std::to_string(k) + " force components, expected 1 to 3");
+      if (k == 3 && r > LcpProblem::kMaxRows3)
+        fail("\"rows\" is " + std::to_string(r) + ", at most " + std::to_string(LcpProblem::kMaxRows3) +
+             " for a block of three force components");
       const std::vector<double> B = numbers(o, "B", k * static_cast<long>(d.size()));
       const std::vector<double> phi = numbers(o, "phi", k * r), psi = numbers(o, "psi", k * r);
       const std::vector<int> dofs(d.begin(), d.end());

@@ -86,7 +86,7 @@ struct KktReport {
   std::string worst;          ///< where the equilibrium residual is largest
 };
 
-/// Generalised contact force B'lambda on every disc DOF (x, y, phi) from the reported p and q: the term
+/// Generalised contact force B'lambda on every disc DOF (x, y, phi) from the reported p, q and m: the term
 /// the contacts add to the equilibrium H dx - fbar + B'lambda = 0 (eqs. 29-30).
 inline std::vector<std::array<double, 3>> contactForces(const Scene& scene, const StepResult& r) {
   std::vector<std::array<double, 3>> out(scene.discs.size(), {0.0, 0.0, 0.0});
@@ -94,14 +94,14 @@ inline std::vector<std::array<double, 3>> contactForces(const Scene& scene, cons
     const Vec2 t(-c.normal.y(), c.normal.x());
     if (c.wall) {
       for (int k = 0; k < 2; ++k) out[c.indexA][k] += -c.p * c.normal[k] + c.q * t[k];
-      out[c.indexA][2] += -c.q * scene.discs[c.indexA].radius;
+      out[c.indexA][2] += -c.q * scene.discs[c.indexA].radius + c.m;
     } else {
       for (int k = 0; k < 2; ++k) {
         out[c.indexA][k] += c.p * c.normal[k] + c.q * t[k];
         out[c.indexB][k] -= c.p * c.normal[k] + c.q * t[k];
       }
-      out[c.indexA][2] += c.q * scene.discs[c.indexA].radius;
-      out[c.indexB][2] += c.q * scene.discs[c.indexB].radius;
+      out[c.indexA][2] += c.q * scene.discs[c.indexA].radius + c.m;  // the rolling moment: -m on a, +m on b
+      out[c.indexB][2] += c.q * scene.discs[c.indexB].radius - c.m;
     }
   }
   return out;

@@ -1,0 +1,138 @@
+"""Rolling resistance from YADE's own materials (CohFrictMat.etaRoll with momentRotationLaw), checked against
+the analytic stopping distance and against YADE's soft rolling-resistance law on the same disc."""
+import math
+
+import pytest
+
+import yade
+from yade import utils
+
+import gcd
+
+G = 9.81
+R = 0.01
+V0 = 0.3
+
+
+def rolling_material(O, eta, moment_law=True):
+    return O.materials.append(yade.wrapper.CohFrictMat(
+        young=1e7, poisson=0.3, frictionAngle=math.atan(0.5), density=2600, etaRoll=eta,
+        momentRotationLaw=moment_law, isCohesive=False, alphaKr=2.0))
+
+
+def rolling_disc(O, mat):
+    """A disc (blockedDOFs zXY) of radius R touching y = 0, rolling to +x at V0."""
+    b = utils.sphere((0.0, R, 0.0), R, material=mat)
+    b.state.blockedDOFs = "zXY"
+    i = O.bodies.append(b)
+    O.bodies[i].state.vel = (V0, 0, 0)
+    O.bodies[i].state.angVel = (0, 0, -V0 / R)
+    return i
+
+
+def deceleration(state, eta):
+    """eta g / (1 + J / (m r^2)): rolling without slip against the moment eta r p."""
+    return eta * G / (1.0 + state.inertia[2] / (state.mass * R * R))
+
+
+def test_disc_rolling_on_a_floor_stops_where_the_moment_limit_says(O):
+    eta = 0.1
+    m = rolling_material(O, eta)
+    i = rolling_disc(O, m)
+    floor = O.materials.append(yade.wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=math.atan(0.5),
+                                                     density=2600))
+    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=floor))  # a FrictMat wall keeps the disc's eta
+    engine = gcd.ContactDynamicsEngine(gravity=(0, -G, 0), tolerance=1e-9)
+    O.engines = [engine]
+    st = O.bodies[i].state
+    a = deceleration(st, eta)
+    O.dt = 0.005
+    O.step()
+    c = engine.contacts()[0]
+    assert c["rollingLimit"] == pytest.approx(eta * R)
+    assert c["m"] == pytest.approx(-eta * R * st.mass * G, rel=1e-5)  # at its limit, against the rolling
+    assert st.vel[0] == pytest.approx(V0 - a * O.dt, rel=1e-6)
+    steps = int(1.5 * V0 / a / O.dt)
+    O.run(steps, True)
+    assert abs(st.vel[0]) < 1e-9 and abs(st.angVel[2]) < 1e-9 / R
+    assert st.pos[1] == pytest.approx(R, abs=1e-9 * R)  # the moment does not lift the disc
+    # theta = 1: v_k = V0 - k a dt, so the distance is V0^2 / (2a) - V0 dt / 2 up to one step's rounding
+    exact = V0 * V0 / (2 * a)
+    assert st.pos[0] == pytest.approx(exact - V0 * O.dt / 2, abs=a * O.dt * O.dt)
+
+
+def test_soft_yade_rolling_law_stops_the_same_disc_at_the_same_distance(O):
+    """YADE's Law2_ScGeom6D_CohFrictPhys_CohesionMoment (always_use_moment_law, on a Box: there is no 6D
+    wall geometry) at E = 1e8 against gcd with a small step: the same stopping distance within 0.5 %."""
+    eta = 0.1
+    m = rolling_material(O, eta)
+    O.materials[m].young = 1e8
+    i = rolling_disc(O, m)
+    O.bodies.append(utils.box((0, -0.05, 0), (5, 0.05, 0.05), fixed=True, material=m))
+    O.engines = [
+        yade.wrapper.ForceResetter(),
+        yade.wrapper.InsertionSortCollider([yade.wrapper.Bo1_Sphere_Aabb(), yade.wrapper.Bo1_Box_Aabb()]),
+        yade.wrapper.InteractionLoop(
+            [yade.wrapper.Ig2_Sphere_Sphere_ScGeom6D(), yade.wrapper.Ig2_Box_Sphere_ScGeom6D()],
+            [yade.wrapper.Ip2_CohFrictMat_CohFrictMat_CohFrictPhys()],
+            [yade.wrapper.Law2_ScGeom6D_CohFrictPhys_CohesionMoment(always_use_moment_law=True,
+                                                                   useIncrementalForm=True)]),
+        yade.wrapper.NewtonIntegrator(gravity=(0, -G, 0), damping=0.0)]
+    O.dt = 0.2 * utils.PWaveTimeStep()
+    st = O.bodies[i].state
+    a = deceleration(st, eta)
+    O.run(int(1.3 * V0 / a / O.dt), True)
+    soft = st.pos[0]
+    assert abs(st.vel[0]) < 0.01 * V0  # at rest up to the elastic rolling spring's oscillation
+
+    O.reset()
+    m = rolling_material(O, eta)
+    i = rolling_disc(O, m)
+    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=m))
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0))]
+    O.dt = 0.001
+    O.run(int(1.3 * V0 / a / O.dt), True)
+    rigid = O.bodies[i].state.pos[0]
+    assert rigid == pytest.approx(soft, rel=5e-3)
+    assert soft == pytest.approx(V0 * V0 / (2 * a), rel=5e-3)
+
+
+def test_materials_map_to_rolling_resistance_and_the_engine_overrides_them(O):
+    free = rolling_disc(O, rolling_material(O, 0.1, moment_law=False))  # no momentRotationLaw: rolls freely
+    O.bodies[free].state.pos = (0.0, R, 0)
+    locked = rolling_disc(O, rolling_material(O, -1.0))  # etaRoll < 0: locked relative rolling
+    O.bodies[locked].state.pos = (1.0, R, 0)
+    plain = O.bodies.append(utils.sphere((2.0, R, 0.0), R, material=O.materials.append(
+        yade.wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.4, density=2600))))
+    O.bodies[plain].state.blockedDOFs = "zXY"
+    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=O.materials.append(
+        yade.wrapper.CohFrictMat(frictionAngle=0.4, etaRoll=0.5, momentRotationLaw=True))))
+    engine = gcd.ContactDynamicsEngine(gravity=(0, -G, 0))
+    O.engines = [engine]
+    O.dt = 0.005
+    O.step()
+    limits = {c["ids"][0]: c["rollingLimit"] for c in engine.contacts() if c["wall"]}
+    assert limits[free] == 0.0 and limits[plain] == 0.0
+    assert limits[locked] == pytest.approx(0.5 * R)  # min(100, the wall's 0.5) r
+    assert abs(O.bodies[locked].state.angVel[2]) < abs(O.bodies[free].state.angVel[2])
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0), rollingResistance=0.05)]
+    O.step()
+    limits = {c["ids"][0]: c["rollingLimit"] for c in gcd.contacts() if c["wall"]}
+    assert all(v == pytest.approx(0.05 * R) for v in limits.values())
+    with pytest.raises(Exception, match=r"rollingResistance = 200.*\[0, 100\]"):
+        gcd.ContactDynamicsEngine(rollingResistance=200.0)
+
+
+def test_3d_spheres_with_rolling_resistance_are_refused_naming_the_sphere(O):
+    """Rolling resistance is 2D only so far: a 3D scene that asks for it fails clearly instead of rolling
+    freely without saying so, and runs with the engine's rollingResistance=0."""
+    s = O.bodies.append(utils.sphere((0, 0, R), R, material=rolling_material(O, 0.1)))
+    O.bodies.append(utils.wall(0.0, axis=2, sense=1, material=rolling_material(O, 0.1)))
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, 0, -G))]
+    O.dt = 0.005
+    with pytest.raises(Exception, match=r"sphere %d: rollingResistance = 0.1.*2D only" % s):
+        O.step()
+    assert O.bodies[s].state.pos[2] == R  # nothing moved
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, 0, -G), rollingResistance=0.0)]
+    O.step()
+    assert O.engines[0].status == "solved"
