@@ -1,15 +1,23 @@
-"""The column collapse with gcd and with YADE's soft-contact DEM, from the same initial packing.
+"""The column collapse with gcd and with YADE's soft-contact DEM, like for like, from the same initial packing.
 
-    yade-double -n -x examples/compare_soft_dem.py --out DIR [--particles 1500] [--youngs 1e7 7e10]
-                                                   [--max-soft-steps 100000] [--case column biaxial]
+    yade-double -n -x examples/compare_soft_dem.py --out DIR [--particles 1500] [--eta 0.2]
+        [--youngs 1e7 1e8] [--soft-laws viscoelastic rolling cundall-strack] [--rest-fraction 1e-3]
+        [--max-tbar 16] [--case column biaxial]
 
-Runs gcd (100 steps of dt-bar = 0.04 to t-bar = 4) and the soft engines for each Young's modulus to the same
-physical time. A soft run that would need more than --max-soft-steps steps is run for that many steps and
-its wall time extrapolated by steps (`extrapolated: true`; no runout then). Writes deposits.png (deposits
-overlaid), profiles.png (surface profiles) and summary.json with one entry per run. The biaxial case shears
-one isotropically compressed specimen with gcd (static limit) and with the soft engines (top wall at a
-quasi-static speed, right wall servo-controlled to sigma3): biaxial_curves.png, and `biaxial_runs` in
-summary.json.
+Column (a = 1.42, mu = 0.5, t-bar = t / sqrt(h0/g)): gcd with the associated rule and with Coulomb friction
+(dilation = 0), each rolling freely and with rolling resistance --eta (dt-bar = 4 / --steps), against the soft
+laws of gcd.softdem at every --youngs: 'viscoelastic' (en = et = the restitution of the gcd run,
+softdem.restitutionOf(theta): MIN_RESTITUTION = 0.01 for theta = 1), 'rolling' (YADE's CohFrictMat with
+etaRoll = --eta and its CohesionMoment law; undamped) and 'cundall-strack' (undamped; only at the first
+Young's modulus, a labelled extra). Every run goes on until the deposit is at rest: the grains' kinetic energy
+below --rest-fraction times the potential energy released so far, checked every t-bar = 0.25 after t-bar = 2,
+up to --max-tbar (at_rest_time = None when it never rests). A soft run that would need more than
+--max-soft-steps steps is cut there (runout of that moment, at_rest_time None). Run-out is reported both as
+the front of the connected deposit and as the 99th percentile of the grains' fronts. Writes deposits.png,
+profiles.png and summary.json (`runs`: engine, law, young, restitution, eta, dilation, runout, runout_p99,
+final_height, at_rest_time, wall_time_s, steps). The biaxial case shears one isotropically compressed
+specimen with gcd (static limit) and with the soft engines (top wall at a quasi-static speed, right wall
+servo-controlled to sigma3): biaxial_curves.png, and `biaxial_runs` in summary.json.
 """
 import argparse
 import json
@@ -36,15 +44,43 @@ def parseArgs(argv):
     p.add_argument("--particles", type=int, default=1500)
     p.add_argument("--aspect", type=float, default=1.42)
     p.add_argument("--mu", type=float, default=0.5)
-    p.add_argument("--steps", type=int, default=100, help="gcd steps to t-bar")
-    p.add_argument("--tbar", type=float, default=4.0)
-    p.add_argument("--youngs", type=float, nargs="+", default=[1e7, 7e10])
-    p.add_argument("--max-soft-steps", type=int, default=100000)
+    p.add_argument("--eta", type=float, default=0.2, help="rolling resistance of the runs with it")
+    p.add_argument("--theta", type=float, default=1.0, help="gcd's theta (the soft restitution follows)")
+    p.add_argument("--steps", type=int, default=100, help="gcd steps per 4 t-bar (dt-bar = 4 / steps)")
+    p.add_argument("--youngs", type=float, nargs="+", default=[1e7, 1e8])
+    p.add_argument("--soft-laws", nargs="+", choices=softdem.LAWS, default=["viscoelastic", "rolling", "cundall-strack"])
+    p.add_argument("--gcd-runs", nargs="+", default=["associated:0", "coulomb:0", "associated:eta", "coulomb:eta"],
+                   help="RULE:ETA with RULE associated or coulomb and ETA 0 or 'eta' (--eta)")
+    p.add_argument("--rest-fraction", type=float, default=1e-3)
+    p.add_argument("--max-tbar", type=float, default=16.0)
+    p.add_argument("--max-soft-steps", type=int, default=3000000)
     p.add_argument("--case", nargs="+", choices=["column", "biaxial"], default=["column", "biaxial"])
     p.add_argument("--biaxial-particles", type=int, default=1000)
     p.add_argument("--biaxial-steps", type=int, default=150, help="gcd static increments")
     p.add_argument("--biaxial-max-soft-steps", type=int, default=200000)
     return p.parse_args(argv)
+
+
+def runToRest(O, column, tscale, gravity, restFraction, maxTbar, maxSteps=None):
+    """Runs O until the column's grains are at rest (kinetic energy below restFraction times the potential
+    energy released), checking every t-bar = 0.25 from t-bar = 2 on, up to maxTbar (or maxSteps steps).
+    Returns (at-rest t-bar or None, steps, wall seconds)."""
+    pe0 = softdem.potentialEnergy(O, column.discs, gravity)
+    chunk = max(1, int(round(0.25 * tscale / O.dt)))
+    steps, t0, tbar = 0, time.time(), 0.0
+    while True:
+        todo = chunk if tbar >= 2.0 else max(1, int(round((2.0 * tscale - O.time) / O.dt)))
+        if maxSteps is not None:
+            todo = min(todo, maxSteps - steps)
+        O.run(todo, True)
+        steps += todo
+        tbar = O.time / tscale
+        released = pe0 - softdem.potentialEnergy(O, column.discs, gravity)
+        ke = softdem.kineticEnergy(O, column.discs)
+        if tbar >= 2.0 - 1e-9 and released > 0 and ke < restFraction * released:
+            return tbar, steps, time.time() - t0
+        if tbar >= maxTbar - 1e-9 or (maxSteps is not None and steps >= maxSteps):
+            return None, steps, time.time() - t0
 
 
 def biaxialCase(O, args):
@@ -103,71 +139,97 @@ def main(argv):
             json.dump({"runs": [], "biaxial_runs": biaxialRuns}, f, indent=2)
         return
     g = 9.81
+    gravity = (0, -g, 0)
     column = collapse.buildColumn(O, particles=args.particles, aspect=args.aspect, mu=args.mu)
     h0, L0 = column.height(O), column.width
     tscale = math.sqrt(h0 / g)
-    T = args.tbar * tscale
     O.bodies.erase(column.gate)
     column.gate = None
     O.saveTmp("initial")
+    restitution = softdem.restitutionOf(args.theta)
+
+    plan = []
+    for item in args.gcd_runs:
+        rule, eta = item.split(":")
+        if rule not in ("associated", "coulomb") or eta not in ("0", "eta"):
+            raise SystemExit("--gcd-runs %s: RULE:ETA with RULE associated or coulomb, ETA 0 or eta" % item)
+        plan.append(("gcd", rule, None, args.eta if eta == "eta" else 0.0))
+    for law in args.soft_laws:
+        for young in (args.youngs[:1] if law == "cundall-strack" else args.youngs):
+            plan.append(("soft", law, young, args.eta if law == "rolling" else 0.0))
 
     runs, deposits = [], {}
-    for spec in [("gcd", None)] + [("soft", y) for y in args.youngs]:
-        engine, young = spec
+    for engine, law, young, eta in plan:
         O.loadTmp("initial")
         if engine == "gcd":
-            dt = softdem.useEngine(O, "gcd", gravity=(0, -g, 0), dt=T / args.steps)
+            dilation = 0.0 if law == "coulomb" else -1.0
+            softdem.useEngine(O, "gcd", gravity=gravity, dt=4.0 * tscale / args.steps, theta=args.theta,
+                              dilation=dilation, rollingResistance=eta)
+            name = "gcd %s, eta = %g" % (law, eta)
         else:
-            dt = softdem.useEngine(O, "soft", gravity=(0, -g, 0), young=young)
-        steps = int(math.ceil(T / dt - 1e-9))
-        todo = min(steps, args.max_soft_steps) if engine == "soft" else steps
-        print("%s%s: dt = %.3g s, %d steps to t-bar = %.2f%s" % (
-            engine, "" if young is None else " (young %.3g)" % young, dt, steps, args.tbar,
-            "" if todo == steps else ", running %d and extrapolating" % todo), flush=True)
-        t0 = time.time()
-        O.run(todo, True)
-        wall = time.time() - t0
-        extrapolated = todo < steps
-        entry = {"engine": engine, "young": young, "steps": steps, "dt": dt,
-                 "wall_time_s": wall * steps / todo, "extrapolated": extrapolated,
-                 "runout": None, "final_height": None}
-        if not extrapolated:
-            runout, height, keep = collapse.runoutAndHeight(O, column)
-            entry["runout"], entry["final_height"] = runout, height
-            d = collapse.discArrays(O, column.discs)
-            deposits[entry["engine"] if young is None else "soft E=%.0e" % young] = (d, keep)
+            dilation = None
+            softdem.useEngine(O, "soft", gravity=gravity, young=young, law=law,
+                              restitution=restitution if law == "viscoelastic" else None,
+                              eta=eta if law == "rolling" else None)
+            name = "soft %s E = %.0e%s" % (law, young, ", eta = %g" % eta if law == "rolling" else "")
+        print("%s: dt = %.3g s" % (name, O.dt), flush=True)
+        try:
+            rest, steps, wall = runToRest(O, column, tscale, gravity, args.rest_fraction, args.max_tbar,
+                                          args.max_soft_steps if engine == "soft" else None)
+            failed = None
+        except RuntimeError as e:  # a gcd step that did not converge: reported, the run ends there
+            rest, steps, wall, failed = None, O.iter, None, str(e).splitlines()[-1]
+        runout, height, keep = collapse.runoutAndHeight(O, column)
+        entry = {"engine": engine, "law": law, "young": young,
+                 "restitution": restitution if law == "viscoelastic" else (
+                     (1 - args.theta) / args.theta if engine == "gcd" else None),
+                 "eta": eta, "dilation": dilation, "runout": runout, "runout_p99": collapse.runoutP99(O, column),
+                 "final_height": height, "at_rest_time": rest, "t_bar_reached": O.time / tscale,
+                 "wall_time_s": wall, "steps": steps, "dt": O.dt, "failed": failed}
         runs.append(entry)
+        deposits[name] = (collapse.discArrays(O, column.discs), keep)
         print(json.dumps(entry), flush=True)
+        with open(os.path.join(args.out, "summary.json"), "w") as f:  # after every run: partial results survive
+            json.dump({"particles": len(column.discs), "aspect_ratio": h0 / L0, "rest_fraction": args.rest_fraction,
+                       "runs": runs, "biaxial_runs": biaxialRuns}, f, indent=2)
 
-    colours = {0: "#c0392b", 1: "#2471a3", 2: "#28b463"}
-    fig, ax = plt.subplots(figsize=(10, 3.5))
-    for k, (name, (d, keep)) in enumerate(deposits.items()):
-        ax.add_collection(PatchCollection([Circle((x, y), r) for x, y, r in d], facecolor="none",
-                                          edgecolor=colours[k % 3], linewidth=0.4))
-        ax.plot([], [], color=colours[k % 3], label=name)
+    # deposits: one panel per run, in the order run
+    names = list(deposits)
+    ncol = 2
+    nrow = int(math.ceil(len(names) / ncol))
     xmax = max((d[:, 0] + d[:, 2]).max() for d, _ in deposits.values())
-    ax.set_xlim(0, 1.05 * xmax)
-    ax.set_ylim(0, 1.1 * h0)
-    ax.set_aspect("equal")
-    ax.legend(loc="upper right")
-    ax.set_title("final deposits at t/sqrt(h0/g) = %.1f, %d discs" % (args.tbar, len(column.discs)))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(12, 1.9 * nrow + 0.5), squeeze=False)
+    for k, name in enumerate(names):
+        ax = axes.flat[k]
+        d, keep = deposits[name]
+        ax.add_collection(PatchCollection([Circle((x, y), r) for x, y, r in d], facecolor="#2471a3",
+                                          edgecolor="none"))
+        ax.set_xlim(0, 1.02 * xmax)
+        ax.set_ylim(0, 1.05 * h0)
+        ax.set_aspect("equal")
+        e = runs[k]
+        ax.set_title("%s: run-out %.2f (p99 %.2f), H/L0 %.2f" % (name, e["runout"], e["runout_p99"],
+                                                                 e["final_height"]), fontsize=8)
+        ax.tick_params(labelsize=6)
+    for ax in list(axes.flat)[len(names):]:
+        ax.axis("off")
+    fig.suptitle("deposits at rest, %d discs, a = %.2f" % (len(column.discs), h0 / L0), fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, "deposits.png"), dpi=130)
     plt.close(fig)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     fig, ax = plt.subplots(figsize=(8, 3.5))
     for k, (name, (d, keep)) in enumerate(deposits.items()):
         prof = collapse.surfaceProfile(d[keep], 2 * column.rMean)
-        ax.plot([x / L0 for x, _ in prof], [h / L0 for _, h in prof], color=colours[k % 3], label=name)
+        ax.plot([x / L0 for x, _ in prof], [h / L0 for _, h in prof], color=colours[k % len(colours)],
+                ls="-" if name.startswith("gcd") else "--", label=name)
     ax.set_xlabel("x / L0")
     ax.set_ylabel("surface height / L0")
     ax.grid(True)
-    ax.legend()
+    ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, "profiles.png"), dpi=130)
     plt.close(fig)
-    with open(os.path.join(args.out, "summary.json"), "w") as f:
-        json.dump({"particles": len(column.discs), "aspect_ratio": h0 / L0, "t_bar": args.tbar, "runs": runs,
-                   "biaxial_runs": biaxialRuns}, f, indent=2)
 
 
 main(sys.argv[1:])

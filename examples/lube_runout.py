@@ -1,13 +1,14 @@
 """Run-out and final height of collapsing columns against aspect ratio, with Lube et al.'s 2D fits.
 
-    /usr/bin/python3 examples/lube_runout.py --out DIR [--aspects 0.5 1 1.42 2 4] [--dilations -1 0.01]
+    /usr/bin/python3 examples/lube_runout.py --out DIR [--aspects 0.5 1 1.42 2 4] [--dilations -1 0.01] [--etas 0 0.2]
         [--particles 1500] [--mu 0.5] [--dtbar 0.02 | --steps N] [--tbar-base 4 --tbar-per-aspect 1]
         [--max-extension 1.0] [--acceptable-tolerance 1e-4] [--prefix lube_]
 
 (or `yade-double -n -x examples/lube_runout.py ...`.) For every aspect ratio a = h0/L0 one column of about
 --particles discs (d_max/d_min = 2.3, mu on grains and base, smooth left wall; at least --min-width-grains mean
 diameters across L0) is built and saved, and collapsed from that same assembly with every sliding rule of
---dilations (negative: associated, the QP; 0 <= nu < mu: the LCP) to t-bar = t/sqrt(h0/g) = tbar-base +
+--dilations (negative: associated, the QP; 0 <= nu < mu: the LCP), each with every rolling resistance of --etas
+(0: rolling free; eta > 0: a rolling moment up to eta r p per contact, docs/formulation.md), to t-bar = t/sqrt(h0/g) = tbar-base +
 tbar-per-aspect * a (taller columns take longer) in steps of --dtbar (or --steps steps). The run is then checked
 for rest: the run-out change over the last 10 % of the time must be below --settle-runout (1 %) and the fastest
 disc of the connected deposit below --settle-speed (0.05) times sqrt(g h0); if not, it goes on in chunks of 25 %
@@ -22,7 +23,10 @@ Lube, Huppert, Sparks & Freundt (2005), Phys. Rev. E 72, 041301 (2D columns):
   (L_inf - L0)/L0 = 1.2 a for a < 1.8,  1.9 a^(2/3) for a > 2.8;  H_inf/L0 = a for a < 1.15,  a^(2/5) above.
 
 Writes to DIR: <prefix>runout_height.png (two log-log panels: run-out and H_inf/L0 against a, every rule, the
-fits), <prefix>profiles.png (final surface profiles), summary.json, runs.pickle (`--replot` redraws from it).
+fits), <prefix>profiles.png (final surface profiles), summary.json (`cases`: aspect_ratio, eta, dilation,
+runout, final_height, lube_runout (the fit that applies: 1.2 a below a = 2.3, the middle of Lube's transition,
+1.9 a^(2/3) above), lube_final_height per run; `aspects`: everything measured), runs.pickle (`--replot`
+redraws from it).
 """
 import argparse
 import json
@@ -55,6 +59,7 @@ def parseArgs(argv):
     p.add_argument("--out", required=True)
     p.add_argument("--aspects", type=float, nargs="+", default=[0.5, 1.0, 1.42, 2.0, 4.0])
     p.add_argument("--dilations", type=float, nargs="+", default=[-1.0, 0.01])
+    p.add_argument("--etas", type=float, nargs="+", default=[0.0], help="rolling resistances (engine rollingResistance)")
     p.add_argument("--particles", type=int, default=1500)
     p.add_argument("--min-width-grains", type=float, default=12.0,
                    help="more discs if L0 would be fewer mean diameters than this")
@@ -76,12 +81,22 @@ def parseArgs(argv):
     return p.parse_args(argv)
 
 
-def ruleName(nu):
-    return "associated (QP)" if nu < 0 else "nu = %g (LCP)" % nu
+def ruleName(rule):
+    nu, eta = rule
+    name = "associated" if nu < 0 else "nu = %g" % nu
+    return name + (", eta = %g" % eta if eta > 0 else (" (QP)" if nu < 0 else " (LCP)"))
 
 
-def ruleKey(nu):
-    return "associated" if nu < 0 else "nu=%g" % nu
+def ruleKey(rule):
+    nu, eta = rule
+    return ("associated" if nu < 0 else "nu=%g" % nu) + (",eta=%g" % eta if eta > 0 else "")
+
+
+def lubeFit(a):
+    """The Lube et al. 2005 run-out fit that applies at a: 1.2 a below the middle of their transition
+    (1.8 < a < 2.8), 1.9 a^(2/3) above it."""
+    small, large = lubeRunout(a)
+    return small if a < 2.3 else large
 
 
 def lubeRunout(a):
@@ -110,13 +125,15 @@ def depositState(O, column, h0):
     return runout, height, float(speeds.max()) / v0, float(speeds.mean()) / v0, keep
 
 
-def runOne(O, column, nu, h0, tbarTarget, steps, args, label):
+def runOne(O, column, rule, h0, tbarTarget, steps, args, label):
+    nu, eta = rule
     O.loadTmp(TMP)
     O.bodies.erase(column.gate)
     tscale = math.sqrt(h0 / G)
     dt = tbarTarget * tscale / steps
+    settings = dict(study.solverSettings(args), rollingResistance=eta)
     O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0), theta=args.theta, dilation=nu, label=label,
-                                           **study.solverSettings(args))]
+                                           **settings)]
     O.dt = dt
     n = len(column.discs)
     every = max(1, int(round(0.025 * steps)))
@@ -182,7 +199,7 @@ def runOne(O, column, nu, h0, tbarTarget, steps, args, label):
         counts[r["status"]] = counts.get(r["status"], 0) + 1
     loose = [r["loose_fraction"] for r in records if r["loose_fraction"] is not None and r["status"] != "error"]
     summary = {
-        "rule": ruleName(nu), "dilation": nu, "completed": failure is None, "failure": failure,
+        "rule": ruleName(rule), "dilation": nu, "eta": eta, "completed": failure is None, "failure": failure,
         "steps_planned": steps, "steps_done": k, "dt_bar": dt / tscale, "tbar_target": tbarTarget,
         "tbar_reached": O.time / tscale,
         "runout": float(runout), "final_height": float(height), "deposit_discs": int(len(keep)),
@@ -203,11 +220,11 @@ def runOne(O, column, nu, h0, tbarTarget, steps, args, label):
 def main(argv):
     args = parseArgs(argv)
     os.makedirs(args.out, exist_ok=True)
-    dilations = list(dict.fromkeys(args.dilations))
+    rules = [(nu, eta) for eta in dict.fromkeys(args.etas) for nu in dict.fromkeys(args.dilations)]
     if args.replot:
         with open(os.path.join(args.out, "runs.pickle"), "rb") as f:
             saved = pickle.load(f)
-        report(args, saved["results"], dilations, saved["studySeconds"], saved["engineSettings"])
+        report(args, saved["results"], rules, saved["studySeconds"], saved["engineSettings"])
         return
     O = yade.wrapper.Omega()
     results = []
@@ -228,11 +245,11 @@ def main(argv):
                  "lube_runout_small_a_fit": fitSmall, "lube_runout_large_a_fit": fitLarge,
                  "lube_runout_regime": "a < 1.8" if a < 1.8 else ("a > 2.8" if a > 2.8 else "transition"),
                  "lube_final_height": lubeHeight(a), "runs": {}, "profiles": {}}
-        for j, nu in enumerate(dilations):
-            label = ("lube_%s_a%g" % (ruleKey(nu).replace("=", ""), aNominal)).replace(".", "p").replace("-", "m")
+        for j, rule in enumerate(rules):
+            label = ("lube_%s_a%g" % (ruleKey(rule).replace("=", ""), aNominal)).replace(".", "p").replace("-", "m")
             print("a = %.3f (%d discs, L0 = %.1f d), %s: t-bar %.2f in %d steps" % (a, len(column.discs),
-                  entry["L0_over_mean_diameter"], ruleName(nu), tbarTarget, steps), flush=True)
-            s, profile = runOne(O, column, nu, h0, tbarTarget, steps, args, label)
+                  entry["L0_over_mean_diameter"], ruleName(rule), tbarTarget, steps), flush=True)
+            s, profile = runOne(O, column, rule, h0, tbarTarget, steps, args, label)
             st = s["settle"] or {}
             print("  -> %s: runout %.3f (Lube %.2f / %.2f), H/L0 %.3f (Lube %.2f), t-bar %.2f, %s, run-out change "
                   "%s, max speed %.3g sqrt(g h0), it %s/%s, %s, %.1f s"
@@ -243,14 +260,15 @@ def main(argv):
                      s["max_speed_over_sqrt_gh0_final"],
                      "%.1f" % s["ipm_iterations_mean"] if s["ipm_iterations_mean"] else "-", s["ipm_iterations_max"],
                      s["status_counts"], s["wall_time_s"]), flush=True)
-            entry["runs"][ruleKey(nu)] = s
-            entry["profiles"][ruleKey(nu)] = profile
+            entry["runs"][ruleKey(rule)] = s
+            entry["profiles"][ruleKey(rule)] = profile
         results.append(entry)
     studySeconds = time.time() - study0
     settings = dict(gcd.SETTINGS, **study.solverSettings(args))
+    settings["rollingResistance"] = list(dict.fromkeys(args.etas))
     with open(os.path.join(args.out, "runs.pickle"), "wb") as f:
         pickle.dump({"results": results, "studySeconds": studySeconds, "engineSettings": settings}, f)
-    report(args, results, dilations, studySeconds, settings)
+    report(args, results, rules, studySeconds, settings)
 
 
 def lateSpread(run):
@@ -264,7 +282,7 @@ def lateSpread(run):
     return float(numpy.median(late)), float(min(late)), float(max(late))
 
 
-def report(args, results, dilations, studySeconds, settings):
+def report(args, results, rules, studySeconds, settings):
     for e in results:
         for run in e["runs"].values():
             m, lo, hi = lateSpread(run)
@@ -282,24 +300,24 @@ def report(args, results, dilations, studySeconds, settings):
     ax2.loglog(aa[hs], aa[hs], "k-", lw=1.2, label="Lube et al. 2005: a (a < 1.15)")
     ax2.loglog(aa[hl], aa[hl] ** 0.4, "k--", lw=1.2, label="Lube et al. 2005: a^(2/5) (a > 1.15)")
     failedRuns = []
-    for j, nu in enumerate(dilations):
-        key = ruleKey(nu)
+    for j, rule in enumerate(rules):
+        key = ruleKey(rule)
         done = [e for e in results if e["runs"][key]["completed"]]
-        failedRuns += ["%s at a = %.2f" % (ruleName(nu), e["aspect"]) for e in results if not e["runs"][key]["completed"]]
+        failedRuns += ["%s at a = %.2f" % (ruleName(rule), e["aspect"]) for e in results if not e["runs"][key]["completed"]]
         if not done:
             continue
         kw = dict(color=RULE_COLOURS[j % 5], marker=RULE_MARKERS[j % 5], ms=7, ls="none", mfc="none" if j else None)
         notRest = [e for e in done if not (e["runs"][key]["settle"] or {}).get("settled")]
-        ax1.loglog([e["aspect"] for e in done], [e["runs"][key]["runout"] for e in done], label=ruleName(nu), **kw)
+        ax1.loglog([e["aspect"] for e in done], [e["runs"][key]["runout"] for e in done], label=ruleName(rule), **kw)
         ax1.errorbar([e["aspect"] for e in done], [e["runs"][key]["runout"] for e in done],
                      yerr=[[e["runs"][key]["runout"] - e["runs"][key]["runout_min_last_10pct"] for e in done],
                            [e["runs"][key]["runout_max_last_10pct"] - e["runs"][key]["runout"] for e in done]],
                      fmt="none", ecolor=RULE_COLOURS[j % 5], elinewidth=0.8, capsize=2)
-        ax2.loglog([e["aspect"] for e in done], [e["runs"][key]["final_height"] for e in done], label=ruleName(nu),
+        ax2.loglog([e["aspect"] for e in done], [e["runs"][key]["final_height"] for e in done], label=ruleName(rule),
                    **kw)
         if notRest:
             ax1.loglog([e["aspect"] for e in notRest], [e["runs"][key]["runout"] for e in notRest], "k+", ms=12,
-                       label="%s: not at rest at the end" % ruleName(nu))
+                       label="%s: not at rest at the end" % ruleName(rule))
     if failedRuns:
         ax1.text(0.98, 0.02, "failed runs (not shown):\n" + "\n".join(failedRuns), transform=ax1.transAxes,
                  fontsize=6, va="bottom", ha="right", color="firebrick")
@@ -320,15 +338,15 @@ def report(args, results, dilations, studySeconds, settings):
     fig, axes = plt.subplots(len(results), 1, squeeze=False, figsize=(8.0, 1.9 * len(results) + 0.5))
     for i, e in enumerate(results):
         ax = axes[i][0]
-        for j, nu in enumerate(dilations):
-            prof = e["profiles"][ruleKey(nu)]
+        for j, rule in enumerate(rules):
+            prof = e["profiles"][ruleKey(rule)]
             if prof:
                 ax.plot([p[0] / e["L0_m"] for p in prof], [p[1] / e["L0_m"] for p in prof],
-                        color=RULE_COLOURS[j % 5], lw=1.1, label=ruleName(nu))
+                        color=RULE_COLOURS[j % 5], lw=1.1, label=ruleName(rule))
         ax.axvline(1.0, color="grey", lw=0.6, ls=":")
         ax.set_ylabel("h / L0")
-        ax.set_title("a = %.2f: t-bar %s" % (e["aspect"], ", ".join("%.1f" % e["runs"][ruleKey(nu)]["tbar_reached"]
-                                                                    for nu in dilations)), fontsize=8)
+        ax.set_title("a = %.2f: t-bar %s" % (e["aspect"], ", ".join("%.1f" % e["runs"][ruleKey(rule)]["tbar_reached"]
+                                                                    for rule in rules)), fontsize=8)
         ax.grid(True, alpha=0.3)
         if i == 0:
             ax.legend(fontsize=7)
@@ -343,15 +361,23 @@ def report(args, results, dilations, studySeconds, settings):
                "settle_criteria": {"runout_change_last_10pct_below": args.settle_runout,
                                    "deposit_max_speed_over_sqrt_gh0_below": args.settle_speed},
                "engine_settings": settings,
-               "study_wall_time_s": studySeconds, "aspects": results}
+               "study_wall_time_s": studySeconds, "aspects": results,
+               "cases": [{"aspect_ratio": e["aspect"], "eta": e["runs"][ruleKey(rule)]["eta"],
+                          "dilation": e["runs"][ruleKey(rule)]["dilation"],
+                          "runout": e["runs"][ruleKey(rule)]["runout"],
+                          "final_height": e["runs"][ruleKey(rule)]["final_height"],
+                          "completed": e["runs"][ruleKey(rule)]["completed"],
+                          "at_rest": bool((e["runs"][ruleKey(rule)]["settle"] or {}).get("settled")),
+                          "lube_runout": lubeFit(e["aspect"]), "lube_final_height": e["lube_final_height"]}
+                         for e in results for rule in rules]}
     with open(os.path.join(args.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
     print("study: %.1f s; %s" % (studySeconds, args.out), flush=True)
     print("%6s %5s  %-18s %8s %15s %8s %8s %7s %7s %6s %9s %8s %8s %s" % ("a", "discs", "rule", "runout",
           "late min-max", "Lube<1.8", "Lube>2.8", "H/L0", "LubeH", "t-bar", "dRunout%", "vmax", "vmean", "status"))
     for e in results:
-        for nu in dilations:
-            s = e["runs"][ruleKey(nu)]
+        for rule in rules:
+            s = e["runs"][ruleKey(rule)]
             st = s["settle"] or {}
             print("%6.3f %5d  %-18s %8.3f %7.3f-%-7.3f %8.3f %8.3f %7.3f %7.3f %6.2f %9s %8.3g %8.2g %s"
                   % (e["aspect"], e["particles"], s["rule"], s["runout"], s["runout_min_last_10pct"],

@@ -55,7 +55,8 @@ if(GCD_BUILD_PYTHON)
   add_test(NAME example_lube_runout_small
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/lube_runout.py
                    --out ${CMAKE_BINARY_DIR}/test-output/lube --particles 100 --aspects 1 2 --steps 10
-                   --max-extension 0 --min-width-grains 0 --acceptable-tolerance 0.99 --stall-iterations 50)
+                   --max-extension 0 --min-width-grains 0 --acceptable-tolerance 0.99 --stall-iterations 50
+                   --etas 0 0.2)
   set_tests_properties(example_lube_runout_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
   add_test(NAME example_biaxial_nonassociated_small
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/biaxial_nonassociated.py
@@ -64,7 +65,7 @@ if(GCD_BUILD_PYTHON)
   set_tests_properties(example_biaxial_nonassociated_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)
   add_test(NAME example_compare_soft_dem_small
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/compare_soft_dem.py
-                   --out ${CMAKE_BINARY_DIR}/test-output/compare --particles 100 --steps 20 --tbar 1.0
+                   --out ${CMAKE_BINARY_DIR}/test-output/compare --particles 100 --steps 40 --max-tbar 3
                    --youngs 1e7 --max-soft-steps 3000 --biaxial-particles 100 --biaxial-steps 5
                    --biaxial-max-soft-steps 2000)
   set_tests_properties(example_compare_soft_dem_small PROPERTIES ENVIRONMENT "${GCD_PY_ENV}" TIMEOUT 300)

@@ -143,6 +143,13 @@ def surfaceProfile(d, binWidth):
     return [((b + 0.5) * binWidth, top[b]) for b in range(nbins)]
 
 
+def runoutP99(O, column):
+    """(L_99 - L0)/L0 with L_99 the 99th percentile of the grains' fronts x + r: a run-out that ignores
+    the farthest 1 % of grains but, unlike the connected front, counts grains that separated from the pile."""
+    d = discArrays(O, column.discs)
+    return (float(numpy.percentile(d[:, 0] + d[:, 2], 99.0)) - column.width) / column.width
+
+
 def runoutAndHeight(O, column):
     """(runout (L_inf - L0)/L0, final height H_inf/L0, deposit indices): L_inf is the front of the
     connected deposit, H_inf its highest point."""

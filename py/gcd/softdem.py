@@ -2,35 +2,140 @@
 
     from gcd import softdem
     softdem.useEngine(O, "soft", gravity=(0, -9.81, 0), young=1e7)   # YADE's standard DEM, dt from PWaveTimeStep
+    softdem.useEngine(O, "soft", gravity=(0, -9.81, 0), young=1e8, law="viscoelastic", restitution=0.01)
+    softdem.useEngine(O, "soft", gravity=(0, -9.81, 0), young=1e8, law="rolling", eta=0.2)
     softdem.useEngine(O, "gcd", gravity=(0, -9.81, 0), dt=0.004)     # gcd, the given step
 
-The soft engines are YADE's standard set: ForceResetter, InsertionSortCollider (sphere and wall bounds),
-InteractionLoop (Ig2_Sphere_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom, Ip2_FrictMat_FrictMat_FrictPhys,
-Law2_ScGeom_FrictPhys_CundallStrack) and NewtonIntegrator with the same gravity, no damping.
+The soft laws (`law`), each YADE's own engines (ForceResetter, InsertionSortCollider, one InteractionLoop,
+NewtonIntegrator with the same gravity and no numerical damping):
+- 'cundall-strack': FrictMat, Ip2_FrictMat_FrictMat_FrictPhys, Law2_ScGeom_FrictPhys_CundallStrack. No
+  viscous damping: restitution close to 1, grains bounce.
+- 'viscoelastic': ViscElMat with en = et = `restitution`, Ip2_ViscElMat_ViscElMat_ViscElPhys,
+  Law2_ScGeom_ViscElPhys_Basic: the soft counterpart of a gcd run with restitution (1 - theta)/theta
+  (restitutionOf(theta)). theta = 1 (perfectly inelastic) maps to MIN_RESTITUTION, the smallest en this law
+  takes at its step (0.3 PWaveTimeStep): measured on a disc dropped on a wall, en = 0.01 rebounds at 0.014,
+  en = 0.005 at 0.45 (the explicit viscous term is unstable), so smaller values are refused.
+- 'rolling': CohFrictMat(etaRoll = eta, momentRotationLaw = True, isCohesive = False),
+  Ip2_CohFrictMat_CohFrictMat_CohFrictPhys, Law2_ScGeom6D_CohFrictPhys_CohesionMoment(always_use_moment_law=True,
+  useIncrementalForm=True): YADE's rolling resistance, a moment up to min(eta r1, eta r2) p, elastic below
+  (alphaKr), as gcd's rollingResistance. The law has no viscous damping (restitution close to 1). This
+  build has no 6D wall geometry, so every Wall is replaced by a fixed Box with the same face (a Box gives the
+  contact the sphere's radius on both sides: the limit is eta r_sphere, as gcd's wall contact). A material
+  without friction (a smooth wall) gets no moment (momentRotationLaw off), as in gcd.
+Switching to a soft law gives every body a new material of that law with its old friction angle and density
+(`young` if given, else the old one); the gcd engine reads friction from either. Call it on a fresh copy
+of the scene (O.loadTmp) per run.
 """
+import math
+
 import yade
 from yade import utils, wrapper
 
 from .engine import ContactDynamicsEngine
 
+LAWS = ("cundall-strack", "viscoelastic", "rolling")
+#: The smallest en (= et) of the viscoelastic law at dt = 0.3 PWaveTimeStep (see the module docstring).
+MIN_RESTITUTION = 0.01
+#: Default safety factor on utils.PWaveTimeStep() per law (the viscous law needs the smaller step).
+DT_SAFETY = {"cundall-strack": 0.5, "viscoelastic": 0.3, "rolling": 0.5}
 
-def softEngines(gravity, damping=0.0):
+
+def restitutionOf(theta):
+    """The soft restitution matching gcd's theta-method: (1 - theta)/theta, at least MIN_RESTITUTION."""
+    return max((1.0 - theta) / theta, MIN_RESTITUTION)
+
+
+def softEngines(gravity, damping=0.0, law="cundall-strack"):
+    if law == "cundall-strack":
+        geoms = [wrapper.Ig2_Sphere_Sphere_ScGeom(), wrapper.Ig2_Wall_Sphere_ScGeom()]
+        phys, laws = [wrapper.Ip2_FrictMat_FrictMat_FrictPhys()], [wrapper.Law2_ScGeom_FrictPhys_CundallStrack()]
+    elif law == "viscoelastic":
+        geoms = [wrapper.Ig2_Sphere_Sphere_ScGeom(), wrapper.Ig2_Wall_Sphere_ScGeom()]
+        phys, laws = [wrapper.Ip2_ViscElMat_ViscElMat_ViscElPhys()], [wrapper.Law2_ScGeom_ViscElPhys_Basic()]
+    elif law == "rolling":
+        geoms = [wrapper.Ig2_Sphere_Sphere_ScGeom6D(), wrapper.Ig2_Box_Sphere_ScGeom6D()]
+        phys = [wrapper.Ip2_CohFrictMat_CohFrictMat_CohFrictPhys()]
+        laws = [wrapper.Law2_ScGeom6D_CohFrictPhys_CohesionMoment(always_use_moment_law=True,
+                                                                  useIncrementalForm=True)]
+    else:
+        raise ValueError("law = %r is outside its allowed values %s" % (law, LAWS))
     return [
         wrapper.ForceResetter(),
-        wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb()]),
-        wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom(), wrapper.Ig2_Wall_Sphere_ScGeom()],
-                                [wrapper.Ip2_FrictMat_FrictMat_FrictPhys()],
-                                [wrapper.Law2_ScGeom_FrictPhys_CundallStrack()]),
+        wrapper.InsertionSortCollider([wrapper.Bo1_Sphere_Aabb(), wrapper.Bo1_Wall_Aabb(), wrapper.Bo1_Box_Aabb()]),
+        wrapper.InteractionLoop(geoms, phys, laws),
         wrapper.NewtonIntegrator(gravity=gravity, damping=damping, label="newton"),
     ]
 
 
-def useEngine(O, engine, gravity=(0.0, 0.0, 0.0), dt=None, young=None, dtSafety=0.5, damping=0.0, **gcdSettings):
+def _newMaterial(old, law, young, restitution, eta):
+    common = dict(young=float(young if young is not None else old.young), poisson=old.poisson,
+                  frictionAngle=old.frictionAngle, density=old.density)
+    if law == "viscoelastic":
+        return wrapper.ViscElMat(en=restitution, et=restitution, **common)
+    if law == "rolling":
+        rolls = old.frictionAngle > 0
+        return wrapper.CohFrictMat(etaRoll=eta if rolls else -1.0, momentRotationLaw=rolls, isCohesive=False,
+                                   alphaKr=2.0, **common)
+    return wrapper.FrictMat(**common)
+
+
+def _wallsToBoxes(O):
+    """Replaces every Wall by a fixed Box whose face is the wall's plane, covering the scene's extent (in x, y
+    and z) ten times over. Returns {old wall id: box id}."""
+    lo = [min(b.state.pos[k] for b in O.bodies) for k in range(3)]
+    hi = [max(b.state.pos[k] for b in O.bodies) for k in range(3)]
+    span = max(max(h - l for l, h in zip(lo, hi)), 1e-3)
+    centre = [(l + h) / 2 for l, h in zip(lo, hi)]
+    out = {}
+    for b in list(O.bodies):
+        if b is None or type(b.shape).__name__ != "Wall":
+            continue
+        axis, sense = b.shape.axis, b.shape.sense
+        if sense == 0:
+            raise ValueError("wall %d: a Wall with sense 0 cannot become a Box (give it sense +1 or -1)" % b.id)
+        thickness = 0.05 * span
+        pos = list(centre)
+        pos[axis] = b.state.pos[axis] - sense * thickness
+        extents = [10 * span] * 3
+        extents[axis] = thickness
+        box = utils.box(tuple(pos), tuple(extents), fixed=True, material=b.mat)
+        O.bodies.erase(b.id)
+        out[b.id] = O.bodies.append(box)
+    return out
+
+
+def convertScene(O, law, young=None, restitution=None, eta=None):
+    """Gives every body a material of `law` (see the module docstring) and, for 'rolling', Boxes instead of
+    Walls. Returns {old wall id: box id} (empty unless 'rolling')."""
+    if law not in LAWS:
+        raise ValueError("law = %r is outside its allowed values %s" % (law, LAWS))
+    if law == "viscoelastic":
+        if restitution is None or not (MIN_RESTITUTION <= restitution <= 1.0):
+            raise ValueError("restitution = %r is outside its allowed range [%g, 1] for the viscoelastic law"
+                             % (restitution, MIN_RESTITUTION))
+    if law == "rolling" and (eta is None or not eta >= 0):
+        raise ValueError("eta = %r is outside its allowed range [0, inf) for the rolling law" % (eta,))
+    converted = {}
+    for b in O.bodies:
+        if b is None:
+            continue
+        key = id(b.mat)
+        if key not in converted:
+            converted[key] = (b.mat, _newMaterial(b.mat, law, young, restitution, eta))
+            O.materials.append(converted[key][1])
+        b.mat = converted[key][1]
+    return _wallsToBoxes(O) if law == "rolling" else {}
+
+
+def useEngine(O, engine, gravity=(0.0, 0.0, 0.0), dt=None, young=None, dtSafety=None, damping=0.0,
+              law="cundall-strack", restitution=None, eta=None, **gcdSettings):
     """Sets O.engines (and O.dt) for `engine` ('gcd' or 'soft'); returns O.dt.
 
     gcd: a ContactDynamicsEngine with `gravity` and `gcdSettings`; `dt` is required.
-    soft: YADE's standard engines; `young` (if given) is set on every FrictMat first, and O.dt is
-    dtSafety * utils.PWaveTimeStep() unless `dt` is given."""
+    soft: YADE's engines of `law` (module docstring): 'cundall-strack' keeps the scene's FrictMats (`young`,
+    if given, is set on each); 'viscoelastic' (with `restitution`) and 'rolling' (with `eta`) give the bodies
+    materials of their own (convertScene). O.dt is dtSafety (default DT_SAFETY[law]) * utils.PWaveTimeStep()
+    unless `dt` is given."""
     gravity = tuple(float(g) for g in gravity) + (0.0,) * (3 - len(gravity))
     if engine == "gcd":
         if dt is None:
@@ -40,12 +145,33 @@ def useEngine(O, engine, gravity=(0.0, 0.0, 0.0), dt=None, young=None, dtSafety=
     elif engine == "soft":
         if gcdSettings:
             raise TypeError("useEngine('soft'): gcd settings %s do not apply" % sorted(gcdSettings))
-        if young is not None:
-            for m in O.materials:
-                m.young = float(young)
+        if law == "cundall-strack":
+            if young is not None:
+                for m in O.materials:
+                    m.young = float(young)
+        else:
+            convertScene(O, law, young, restitution, eta)
         O.interactions.clear()
-        O.engines = softEngines(gravity, damping)
-        O.dt = dt if dt is not None else dtSafety * utils.PWaveTimeStep()
+        O.engines = softEngines(gravity, damping, law)
+        safety = DT_SAFETY[law] if dtSafety is None else dtSafety
+        O.dt = dt if dt is not None else safety * utils.PWaveTimeStep()
     else:
         raise ValueError("engine = %r is outside its allowed values ('gcd', 'soft')" % (engine,))
     return O.dt
+
+
+def kineticEnergy(O, ids):
+    """Translational plus rotational kinetic energy of the bodies `ids` (isotropic inertia about z for
+    discs, full diagonal for spheres)."""
+    e = 0.0
+    for i in ids:
+        s = O.bodies[i].state
+        e += 0.5 * s.mass * s.vel.squaredNorm()
+        e += 0.5 * sum(s.inertia[k] * s.angVel[k] ** 2 for k in range(3))
+    return e
+
+
+def potentialEnergy(O, ids, gravity):
+    """-m g . x summed over `ids`."""
+    return -sum(O.bodies[i].state.mass * sum(gravity[k] * O.bodies[i].state.pos[k] for k in range(3))
+                for i in ids)

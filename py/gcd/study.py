@@ -9,12 +9,14 @@ from . import engine
 SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
                   ("stall_iterations", "stallIterations", int),
                   ("max_iterations", "maxIterations", int),
-                  ("tangential_compliance", "tangentialCompliance", float))
+                  ("tangential_compliance", "tangentialCompliance", float),
+                  ("rolling_resistance", "rollingResistance", float))
 
 
 def addSolverArguments(parser):
-    """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance (default: the
-    engine's; --tangential-compliance 0 is the rigid rule)."""
+    """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance, --rolling-resistance
+    (default: the engine's; --tangential-compliance 0 is the rigid rule; --rolling-resistance ETA replaces the
+    materials' rolling resistance)."""
     for dest, attribute, kind in SOLVER_OPTIONS:
         parser.add_argument("--" + dest.replace("_", "-"), type=kind, default=None,
                             help="engine %s (default: gcd's)" % attribute)
