@@ -44,17 +44,18 @@ double frictionAngle(const bp::object& body, int id) {
   return bp::extract<double>(mat.attr("frictionAngle"));
 }
 
-// Rolling resistance from YADE's material: CohFrictMat.etaRoll when momentRotationLaw is on (its soft law's
-// limit maxRollPl = min(etaRoll_1 r_1, etaRoll_2 r_2)); etaRoll < 0, an elastic moment without limit, reads
-// as relative rolling locked (kMaxRollingResistance). A grain of another material rolls freely (0); a wall
-// of another material does not lower its grain's limit (infinity). `override` >= 0 replaces all of them.
-double rollingResistance(const bp::object& body, int id, double override, bool wall) {
-  const double none = wall ? std::numeric_limits<double>::infinity() : 0.0;
-  if (override >= 0) return wall ? none : override;
+// Rolling resistance from YADE's material, by the rules of its Ip2_CohFrictMat_CohFrictMat_CohFrictPhys: a
+// body has a rolling moment only with a CohFrictMat whose momentRotationLaw is on and alphaKr > 0 (else 0:
+// its contacts roll freely, as YADE gives a moment only when both materials have one); etaRoll < 0, an
+// elastic moment without limit, reads as relative rolling locked (kMaxRollingResistance); the pair's limit
+// is then rollingLimit (StepAssembler.hpp). `override` >= 0 replaces every body's value, walls included.
+double rollingResistance(const bp::object& body, int id, double override) {
+  if (override >= 0) return override;
   const bp::object mat = body.attr("mat");
-  if (!PyObject_HasAttrString(mat.ptr(), "etaRoll") || !PyObject_HasAttrString(mat.ptr(), "momentRotationLaw"))
-    return none;
-  if (!bp::extract<bool>(mat.attr("momentRotationLaw"))()) return none;
+  for (const char* a : {"etaRoll", "momentRotationLaw", "alphaKr"})
+    if (!PyObject_HasAttrString(mat.ptr(), a)) return 0.0;
+  if (!bp::extract<bool>(mat.attr("momentRotationLaw"))() || !(bp::extract<double>(mat.attr("alphaKr"))() > 0))
+    return 0.0;
   const double eta = bp::extract<double>(mat.attr("etaRoll"));
   if (eta < 0) return kMaxRollingResistance;
   if (!(eta <= kMaxRollingResistance))
@@ -142,7 +143,7 @@ PendingWall readWall(const bp::object& b, const bp::object& forces, int id, doub
   const Vector3 f = bp::extract<Vector3>(forces.attr("f")(id));
   return {id, axis, bp::extract<int>(shape.attr("sense")), state, bp::extract<Vector3>(state.attr("pos")),
           bp::extract<Vector3>(state.attr("vel")), frictionAngle(b, id), free, f[axis],
-          bp::extract<double>(state.attr("mass")), rollingResistance(b, id, override, true)};
+          bp::extract<double>(state.attr("mass")), rollingResistance(b, id, override)};
 }
 
 // The wall's sense: its own, or for sense 0 the side the grains (positions along its axis) are on.
@@ -212,7 +213,7 @@ void YadeStepper::readDiscs(const bp::object& O) {
         d.force = Vec2(f.x(), f.y());
         d.torque = t.z();
         d.frictionAngle = frictionAngle(b, id);
-        d.rollingResistance = rollingResistance(b, id, rollingOverride_, false);
+        d.rollingResistance = rollingResistance(b, id, rollingOverride_);
         d.blocked = static_cast<std::uint8_t>((has('x') ? kDofX : 0) | (has('y') ? kDofY : 0) |
                                               (has('Z') ? kDofRot : 0));
         if (d.blocked == kDofAll && !(d.mass > 0)) {  // a kinematic body: its mass never enters the step
@@ -264,7 +265,7 @@ void YadeStepper::readSpheres(const bp::object& O) {
         sp.force = bp::extract<Vector3>(forces.attr("f")(id));
         sp.torque = bp::extract<Vector3>(forces.attr("t")(id));
         sp.frictionAngle = frictionAngle(b, id);
-        sp.rollingResistance = rollingResistance(b, id, rollingOverride_, false);
+        sp.rollingResistance = rollingResistance(b, id, rollingOverride_);
         for (int k = 0; k < 6; ++k)
           if (blocked.find("xyzXYZ"[k]) != std::string::npos) sp.blocked |= static_cast<std::uint8_t>(1 << k);
         if (sp.blocked == kSphereDofAll) {  // a kinematic body: its mass and inertia never enter

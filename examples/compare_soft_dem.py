@@ -15,7 +15,8 @@ up to --max-tbar (at_rest_time = None when it never rests). A soft run that woul
 --max-soft-steps steps is cut there (runout of that moment, at_rest_time None). Run-out is reported both as
 the front of the connected deposit and as the 99th percentile of the grains' fronts. Writes deposits.png,
 profiles.png and summary.json (`runs`: engine, law, young, restitution, eta, dilation, runout, runout_p99,
-final_height, at_rest_time, wall_time_s, steps). The biaxial case shears one isotropically compressed
+final_height, at_rest_time, wall_time_s, steps, and the kinetic energy over the released potential energy
+at the end, of all grains and of the connected deposit). The biaxial case shears one isotropically compressed
 specimen with gcd (static limit) and with the soft engines (top wall at a quasi-static speed, right wall
 servo-controlled to sigma3): biaxial_curves.png, and `biaxial_runs` in summary.json.
 """
@@ -48,9 +49,9 @@ def parseArgs(argv):
     p.add_argument("--theta", type=float, default=1.0, help="gcd's theta (the soft restitution follows)")
     p.add_argument("--steps", type=int, default=100, help="gcd steps per 4 t-bar (dt-bar = 4 / steps)")
     p.add_argument("--youngs", type=float, nargs="+", default=[1e7, 1e8])
-    p.add_argument("--soft-laws", nargs="+", choices=softdem.LAWS, default=["viscoelastic", "rolling", "cundall-strack"])
+    p.add_argument("--soft-laws", nargs="*", choices=softdem.LAWS, default=["viscoelastic", "rolling", "cundall-strack"])
     p.add_argument("--gcd-runs", nargs="+", default=["associated:0", "coulomb:0", "associated:eta", "coulomb:eta"],
-                   help="RULE:ETA with RULE associated or coulomb and ETA 0 or 'eta' (--eta)")
+                   help="RULE:ETA with RULE associated or coulomb and ETA 0 or 'eta' (--eta); none: no gcd run")
     p.add_argument("--rest-fraction", type=float, default=1e-3)
     p.add_argument("--max-tbar", type=float, default=16.0)
     p.add_argument("--max-soft-steps", type=int, default=3000000)
@@ -147,9 +148,12 @@ def main(argv):
     column.gate = None
     O.saveTmp("initial")
     restitution = softdem.restitutionOf(args.theta)
+    pe0 = softdem.potentialEnergy(O, column.discs, gravity)
 
     plan = []
     for item in args.gcd_runs:
+        if item == "none":
+            continue
         rule, eta = item.split(":")
         if rule not in ("associated", "coulomb") or eta not in ("0", "eta"):
             raise SystemExit("--gcd-runs %s: RULE:ETA with RULE associated or coulomb, ETA 0 or eta" % item)
@@ -173,18 +177,23 @@ def main(argv):
                               eta=eta if law == "rolling" else None)
             name = "soft %s E = %.0e%s" % (law, young, ", eta = %g" % eta if law == "rolling" else "")
         print("%s: dt = %.3g s" % (name, O.dt), flush=True)
+        t0 = time.time()
         try:
             rest, steps, wall = runToRest(O, column, tscale, gravity, args.rest_fraction, args.max_tbar,
                                           args.max_soft_steps if engine == "soft" else None)
             failed = None
         except RuntimeError as e:  # a gcd step that did not converge: reported, the run ends there
-            rest, steps, wall, failed = None, O.iter, None, str(e).splitlines()[-1]
+            rest, steps, wall, failed = None, O.iter, time.time() - t0, str(e).splitlines()[-1]
         runout, height, keep = collapse.runoutAndHeight(O, column)
+        released = max(pe0 - softdem.potentialEnergy(O, column.discs, gravity), 1e-300)
+        keFraction = softdem.kineticEnergy(O, column.discs) / released
+        depositFraction = softdem.kineticEnergy(O, [column.discs[i] for i in keep]) / released
         entry = {"engine": engine, "law": law, "young": young,
                  "restitution": restitution if law == "viscoelastic" else (
                      (1 - args.theta) / args.theta if engine == "gcd" else None),
                  "eta": eta, "dilation": dilation, "runout": runout, "runout_p99": collapse.runoutP99(O, column),
-                 "final_height": height, "at_rest_time": rest, "t_bar_reached": O.time / tscale,
+                 "final_height": height, "at_rest_time": rest, "kinetic_fraction_end": keFraction,
+                 "deposit_kinetic_fraction_end": depositFraction, "t_bar_reached": O.time / tscale,
                  "wall_time_s": wall, "steps": steps, "dt": O.dt, "failed": failed}
         runs.append(entry)
         deposits[name] = (collapse.discArrays(O, column.discs), keep)

@@ -219,6 +219,9 @@ def runOne(O, column, rule, h0, tbarTarget, steps, args, label):
 
 def main(argv):
     args = parseArgs(argv)
+    if args.rolling_resistance is not None:
+        raise SystemExit("lube_runout.py: give rolling resistances with --etas (--rolling-resistance would be "
+                         "overridden by them)")
     os.makedirs(args.out, exist_ok=True)
     rules = [(nu, eta) for eta in dict.fromkeys(args.etas) for nu in dict.fromkeys(args.dilations)]
     if args.replot:
@@ -246,7 +249,7 @@ def main(argv):
                  "lube_runout_regime": "a < 1.8" if a < 1.8 else ("a > 2.8" if a > 2.8 else "transition"),
                  "lube_final_height": lubeHeight(a), "runs": {}, "profiles": {}}
         for j, rule in enumerate(rules):
-            label = ("lube_%s_a%g" % (ruleKey(rule).replace("=", ""), aNominal)).replace(".", "p").replace("-", "m")
+            label = ("lube_%s_a%g" % (ruleKey(rule).replace("=", "").replace(",", "_"), aNominal)).replace(".", "p").replace("-", "m")
             print("a = %.3f (%d discs, L0 = %.1f d), %s: t-bar %.2f in %d steps" % (a, len(column.discs),
                   entry["L0_over_mean_diameter"], ruleName(rule), tbarTarget, steps), flush=True)
             s, profile = runOne(O, column, rule, h0, tbarTarget, steps, args, label)

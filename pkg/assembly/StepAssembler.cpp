@@ -31,9 +31,10 @@ double contactFriction(const Scene& scene, const PotentialContact& c, ContactMod
 double contactRollingLimit(const Scene& scene, const PotentialContact& c, ContactModel model) {
   if (model != ContactModel::Rolling || contactFriction(scene, c, model) <= 0) return 0.0;
   const Disc& a = scene.discs[c.i];
-  if (c.wall >= 0) return std::min(a.rollingResistance, scene.walls[c.wall].rollingResistance) * a.radius;
-  const Disc& b = scene.discs[c.j];
-  return std::min(a.rollingResistance * a.radius, b.rollingResistance * b.radius);
+  const bool wall = c.wall >= 0;
+  const double etaB = wall ? scene.walls[c.wall].rollingResistance : scene.discs[c.j].rollingResistance;
+  const double rB = wall ? a.radius : scene.discs[c.j].radius;
+  return rollingLimit(a.rollingResistance, a.radius, etaB, rB);
 }
 
 ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, const StepAssembly& assembly) {

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -63,9 +64,18 @@ ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, c
 /// mu = tan(min(phi_a, phi_b)) (YADE's FrictMat rule), 0 for ContactModel::Frictionless.
 double contactFriction(const Scene& scene, const PotentialContact& c, ContactModel model);
 
-/// The rolling-moment limit per unit normal force [m]: min(eta_a r_a, eta_b r_b) (YADE's maxRollPl of
-/// Ip2_CohFrictMat_CohFrictMat_CohFrictPhys), a wall contact min(eta_disc, eta_wall) r_disc; 0 unless the
-/// model is ContactModel::Rolling and the contact has friction (mu > 0).
+/// The rolling-moment limit per unit normal force [m] of a pair (YADE's maxRollPl of
+/// Ip2_CohFrictMat_CohFrictMat_CohFrictPhys): 0 when either eta is 0; kMaxRollingResistance min(r_a, r_b)
+/// (locked) when either is kMaxRollingResistance; else min(eta_a r_a, eta_b r_b). A wall contact passes the
+/// disc's radius for r_b.
+inline double rollingLimit(double etaA, double rA, double etaB, double rB) {
+  if (!(etaA > 0) || !(etaB > 0)) return 0.0;
+  if (etaA >= kMaxRollingResistance || etaB >= kMaxRollingResistance) return kMaxRollingResistance * std::min(rA, rB);
+  return std::min(etaA * rA, etaB * rB);
+}
+
+/// contactRollingLimit of the pair; 0 unless the model is ContactModel::Rolling and the contact has friction
+/// (mu > 0: a frictionless contact carries no rolling moment in gcd).
 double contactRollingLimit(const Scene& scene, const PotentialContact& c, ContactModel model);
 
 enum class AssemblyForm {

@@ -18,9 +18,10 @@ namespace gcd {
 
 using Vec2 = Eigen::Vector2d;
 
-/// The largest rolling resistance eta of a disc or sphere (Disc::rollingResistance): a rolling moment up to
-/// 100 r p holds relative rolling against any load a granular contact meets, so it is also how a rigid grain
-/// reads an elastic rolling moment without limit (YADE's etaRoll < 0): relative rolling locked.
+/// The largest rolling resistance eta of a body (Disc::rollingResistance), and the value that locks relative
+/// rolling: a rolling moment up to 100 r p holds it against any load a granular contact meets, so it is how a
+/// rigid grain reads an elastic rolling moment without limit (YADE's etaRoll < 0). A contact with a locked
+/// side is locked (limit 100 min(r_a, r_b)), as YADE's negative maxRollPl is unlimited.
 constexpr double kMaxRollingResistance = 100.0;
 
 /// Degrees of freedom of a disc, as bits of Disc::blocked.
@@ -45,8 +46,10 @@ struct Disc {
   Vec2 force{0.0, 0.0};    ///< external force over the step (gravity is added from StepSettings)
   double torque = 0.0;     ///< external torque
   double frictionAngle = 0.0;  ///< [rad], in [0, pi/2)
-  /// Rolling resistance eta >= 0 (YADE's CohFrictMat.etaRoll): a contact's rolling moment is bounded by
-  /// min(eta_a r_a, eta_b r_b) p (docs/formulation.md, "Rolling resistance"). 0: rolling free.
+  /// Rolling resistance eta in [0, kMaxRollingResistance] (YADE's CohFrictMat.etaRoll): a frictional
+  /// contact's rolling moment is bounded by min(eta_a r_a, eta_b r_b) p (docs/formulation.md, "Rolling
+  /// resistance"); 0 on either side: rolling free; kMaxRollingResistance on either side (and neither 0):
+  /// relative rolling locked.
   double rollingResistance = 0.0;
   std::uint8_t blocked = 0;    ///< OR of DofBit
 };
@@ -61,9 +64,10 @@ struct Wall {
   Vec2 normal{0.0, 1.0};    ///< inward normal (normalised by the step; must be non-zero)
   Vec2 vel{0.0, 0.0};       ///< prescribed velocity (force-controlled: only its tangential part is used)
   double frictionAngle = 0.0;  ///< [rad], in [0, pi/2)
-  /// Rolling resistance of the wall's material: a disc-wall contact's rolling moment is bounded by
-  /// min(eta_disc, eta_wall) r_disc p. Infinite (default): the wall does not lower the disc's own limit.
-  double rollingResistance = std::numeric_limits<double>::infinity();
+  /// Rolling resistance of the wall's material, as Disc::rollingResistance: a disc-wall contact's rolling
+  /// moment is bounded by min(eta_disc, eta_wall) r_disc p (0 on either side: rolling free, as YADE gives a
+  /// moment only when both materials have one).
+  double rollingResistance = 0.0;
   bool forceControlled = false;  ///< normal displacement is an unknown, driven by `force`
   double force = 0.0;       ///< force-controlled: force along the normal, > 0 pushing into the domain
   double mass = 0.0;        ///< force-controlled, dynamic mode: mass of the platen (0: massless), >= 0

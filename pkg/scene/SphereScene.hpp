@@ -56,8 +56,8 @@ struct Plane {
   Vec3 normal{0.0, 0.0, 1.0};     ///< inward normal (normalised by the step; must be non-zero)
   Vec3 vel{0.0, 0.0, 0.0};        ///< prescribed velocity (force-controlled: only its tangential part)
   double frictionAngle = 0.0;     ///< [rad], in [0, pi/2)
-  /// As Wall::rollingResistance (infinite: the plane does not lower the sphere's own limit).
-  double rollingResistance = std::numeric_limits<double>::infinity();
+  /// As Wall::rollingResistance.
+  double rollingResistance = 0.0;
   bool forceControlled = false;   ///< normal displacement is an unknown, driven by `force`
   double force = 0.0;             ///< force-controlled: force along the normal, > 0 pushing into the domain
   double mass = 0.0;              ///< force-controlled, dynamic mode: mass of the platen (0: massless), >= 0

@@ -73,7 +73,7 @@ void validateWall(const WallT& wall, const std::string& who) {
   const double len = wall.normal.norm();
   if (!(len > 0)) fail(who, "|normal|", len, "(0, inf)");
   requireFrictionAngle(who, wall.frictionAngle);
-  if (!(wall.rollingResistance >= 0)) fail(who, "rollingResistance", wall.rollingResistance, "[0, inf]");
+  requireRollingResistance(who, wall.rollingResistance);
   requireFinite(who, "force", wall.force);
   if (!(std::isfinite(wall.mass) && wall.mass >= 0)) fail(who, "mass", wall.mass, "[0, inf)");
 }

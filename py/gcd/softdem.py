@@ -82,8 +82,9 @@ def _newMaterial(old, law, young, restitution, eta):
 def _wallsToBoxes(O):
     """Replaces every Wall by a fixed Box whose face is the wall's plane, covering the scene's extent (in x, y
     and z) ten times over. Returns {old wall id: box id}."""
-    lo = [min(b.state.pos[k] for b in O.bodies) for k in range(3)]
-    hi = [max(b.state.pos[k] for b in O.bodies) for k in range(3)]
+    bodies = [b for b in O.bodies if b is not None]
+    lo = [min(b.state.pos[k] for b in bodies) for k in range(3)]
+    hi = [max(b.state.pos[k] for b in bodies) for k in range(3)]
     span = max(max(h - l for l, h in zip(lo, hi)), 1e-3)
     centre = [(l + h) / 2 for l, h in zip(lo, hi)]
     out = {}

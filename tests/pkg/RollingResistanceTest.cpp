@@ -25,6 +25,7 @@ struct RollingDisc {
     scene.discs.push_back(makeDisc(0, Vec2(0.0, r), r, 2.0, std::atan(mu)));
     scene.discs[0].rollingResistance = eta;
     scene.walls.push_back(makeWall(1, Vec2(0, 0), Vec2(0, 1), std::atan(mu)));
+    scene.walls[0].rollingResistance = 1.0;  // the floor has a moment law too; the disc's eta is the smaller
     settings.dt = 0.01;
     settings.gravity = Vec3(kG * std::sin(beta), -kG * std::cos(beta), 0.0);
     settings.solver.tolerance = 1e-10;
@@ -132,9 +133,9 @@ INSTANTIATE_TEST_SUITE_P(Slope, RollingIncline,
                          ::testing::Values(InclineRoll{5.0, false}, InclineRoll{10.0, false},
                                            InclineRoll{12.0, true}, InclineRoll{20.0, true}));
 
-// Two discs, one on the other: disc-disc rolling against min(eta_a r_a, eta_b r_b); a wall of its own
-// material lowers a disc's limit to min(eta_disc, eta_wall) r_disc.
-TEST(RollingResistance, PairLimitIsTheSmallerOfTheTwoAndAWallLowersIt) {
+// YADE's pair rule: min(eta_a r_a, eta_b r_b); none unless both sides have a moment (eta > 0; a wall
+// without one, the default, leaves its discs rolling freely); locked when either side is.
+TEST(RollingResistance, PairLimitFollowsYadesRule) {
   Scene scene;
   scene.discs.push_back(makeDisc(0, Vec2(0.0, 0.5), 0.5));
   scene.discs.push_back(makeDisc(1, Vec2(0.0, 1.7), 0.7));
@@ -147,9 +148,18 @@ TEST(RollingResistance, PairLimitIsTheSmallerOfTheTwoAndAWallLowersIt) {
   contacts[1].i = 0;
   contacts[1].wall = 0;
   EXPECT_DOUBLE_EQ(contactRollingLimit(scene, contacts[0], ContactModel::Rolling), 0.14);
-  EXPECT_DOUBLE_EQ(contactRollingLimit(scene, contacts[1], ContactModel::Rolling), 0.15);  // wall: no limit
+  EXPECT_EQ(contactRollingLimit(scene, contacts[1], ContactModel::Rolling), 0.0);  // the wall has no moment
   scene.walls[0].rollingResistance = 0.1;
   EXPECT_DOUBLE_EQ(contactRollingLimit(scene, contacts[1], ContactModel::Rolling), 0.05);
+  scene.walls[0].rollingResistance = 1.0;
+  EXPECT_DOUBLE_EQ(contactRollingLimit(scene, contacts[1], ContactModel::Rolling), 0.15);
+  scene.discs[1].rollingResistance = kMaxRollingResistance;  // locked: the other side's limit does not count
+  EXPECT_DOUBLE_EQ(contactRollingLimit(scene, contacts[0], ContactModel::Rolling), kMaxRollingResistance * 0.5);
+  scene.discs[0].rollingResistance = 0.0;  // ... unless it has no moment at all
+  EXPECT_EQ(contactRollingLimit(scene, contacts[0], ContactModel::Rolling), 0.0);
+  scene.discs[0].rollingResistance = 0.3;
+  scene.discs[1].frictionAngle = 0.0;  // a frictionless contact carries no moment in gcd
+  EXPECT_EQ(contactRollingLimit(scene, contacts[0], ContactModel::Rolling), 0.0);
   EXPECT_EQ(contactRollingLimit(scene, contacts[0], ContactModel::RotationsLocked), 0.0);
   EXPECT_EQ(contactRollingLimit(scene, contacts[0], ContactModel::Frictionless), 0.0);
 }
@@ -182,6 +192,33 @@ TEST(RollingResistance, PackingSatisfiesEquilibriumConesAndTheRollingRule) {
   EXPECT_GE(rolling, 3);
   EXPECT_LT(r.flowRuleResidual, 2e-8);
   EXPECT_LT(r.coneResidual, 1e-9);
+}
+
+// Coulomb friction (nu = 0) with the default tangential spring and rolling resistance: three components per
+// block, two of them compliant or not; equilibrium with the moments, both limits, no dilation at all.
+TEST(RollingResistance, CoulombPackingWithTheSpringSatisfiesEquilibriumAndBothLimits) {
+  Scene scene = randomPacking(300, 6, 1.0);
+  for (Disc& d : scene.discs) d.rollingResistance = 0.2;
+  StepSettings s = packingStep(0.0);
+  s.tangentialCompliance = StepSettings{}.tangentialCompliance;
+  s.solver.tolerance = 1e-8;
+  const StepResult r = ContactDynamics(s).step(scene);
+  ASSERT_EQ(r.solve.status, SolverStatus::Solved) << r.solve.residual;
+  const KktReport k = checkKkt(scene, s, r);
+  EXPECT_LT(k.equilibrium, 1e-5) << k.worst;
+  double pMax = 0.0;
+  for (const ContactResult& c : r.contacts) pMax = std::max(pMax, c.p);
+  int rolling = 0, elastic = 0;
+  for (const ContactResult& c : r.contacts) {
+    EXPECT_LE(std::abs(c.q), c.mu * c.p + 1e-8 * pMax);
+    EXPECT_LE(std::abs(c.m), c.rollingLimit * c.p + 1e-8 * pMax * r.lengthScale);
+    rolling += c.p > 1e-3 * pMax && std::abs(c.rolling) > 1e-4;
+    elastic += c.elasticSlip != 0.0;
+  }
+  EXPECT_GE(rolling, 3);
+  EXPECT_GE(elastic, 10);
+  EXPECT_LT(r.flowRuleResidual, 1e-6);
+  EXPECT_LT(r.penetration, 1e-6);
 }
 
 // eta -> 0 through the force form reproduces the rolling-free QP's motion (the third component's path,

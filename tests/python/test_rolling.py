@@ -39,9 +39,7 @@ def test_disc_rolling_on_a_floor_stops_where_the_moment_limit_says(O):
     eta = 0.1
     m = rolling_material(O, eta)
     i = rolling_disc(O, m)
-    floor = O.materials.append(yade.wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=math.atan(0.5),
-                                                     density=2600))
-    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=floor))  # a FrictMat wall keeps the disc's eta
+    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=rolling_material(O, 0.3)))  # min(0.1, 0.3)
     engine = gcd.ContactDynamicsEngine(gravity=(0, -G, 0), tolerance=1e-9)
     O.engines = [engine]
     st = O.bodies[i].state
@@ -97,7 +95,7 @@ def test_soft_yade_rolling_law_stops_the_same_disc_at_the_same_distance(O):
     assert soft == pytest.approx(V0 * V0 / (2 * a), rel=5e-3)
 
 
-def test_materials_map_to_rolling_resistance_and_the_engine_overrides_them(O):
+def test_materials_map_to_rolling_resistance_by_yades_rules_and_the_engine_overrides_them(O):
     free = rolling_disc(O, rolling_material(O, 0.1, moment_law=False))  # no momentRotationLaw: rolls freely
     O.bodies[free].state.pos = (0.0, R, 0)
     locked = rolling_disc(O, rolling_material(O, -1.0))  # etaRoll < 0: locked relative rolling
@@ -105,6 +103,11 @@ def test_materials_map_to_rolling_resistance_and_the_engine_overrides_them(O):
     plain = O.bodies.append(utils.sphere((2.0, R, 0.0), R, material=O.materials.append(
         yade.wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.4, density=2600))))
     O.bodies[plain].state.blockedDOFs = "zXY"
+    stiffless = rolling_disc(O, rolling_material(O, 0.1))  # alphaKr = 0: YADE's moment is zero
+    O.bodies[stiffless].mat.alphaKr = 0.0
+    O.bodies[stiffless].state.pos = (3.0, R, 0)
+    held = rolling_disc(O, rolling_material(O, 0.1))
+    O.bodies[held].state.pos = (4.0, R, 0)
     O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=O.materials.append(
         yade.wrapper.CohFrictMat(frictionAngle=0.4, etaRoll=0.5, momentRotationLaw=True))))
     engine = gcd.ContactDynamicsEngine(gravity=(0, -G, 0))
@@ -112,9 +115,10 @@ def test_materials_map_to_rolling_resistance_and_the_engine_overrides_them(O):
     O.dt = 0.005
     O.step()
     limits = {c["ids"][0]: c["rollingLimit"] for c in engine.contacts() if c["wall"]}
-    assert limits[free] == 0.0 and limits[plain] == 0.0
-    assert limits[locked] == pytest.approx(0.5 * R)  # min(100, the wall's 0.5) r
-    assert abs(O.bodies[locked].state.angVel[2]) < abs(O.bodies[free].state.angVel[2])
+    assert limits[free] == 0.0 and limits[plain] == 0.0 and limits[stiffless] == 0.0
+    assert limits[held] == pytest.approx(0.1 * R)  # min(0.1, the wall's 0.5) r
+    assert limits[locked] == pytest.approx(100 * R)  # a locked side locks the contact (YADE: no limit)
+    assert abs(O.bodies[locked].state.angVel[2]) < 1e-6 * abs(O.bodies[free].state.angVel[2])
     O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0), rollingResistance=0.05)]
     O.step()
     limits = {c["ids"][0]: c["rollingLimit"] for c in gcd.contacts() if c["wall"]}

@@ -14,6 +14,8 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace gcd::test {
 namespace {
@@ -55,8 +57,11 @@ TEST(StoredProblems, ReplayAsRecorded) {
 
 // A step's program written and read back is the same program: the same iterates bit for bit.
 TEST(StoredProblems, RoundTripIsBitIdentical) {
-  const Scene scene = randomPacking(200, 3, 0.5);
-  for (double nu : {-1.0, 0.01, 0.0}) {
+  const Scene free = randomPacking(200, 3, 0.5);
+  Scene rolling = free;  // three force components per block: p, q and the rolling moment
+  for (Disc& d : rolling.discs) d.rollingResistance = 0.1;
+  for (const auto& [nu, eta] : std::vector<std::pair<double, double>>{{-1.0, 0.0}, {0.01, 0.0}, {0.0, 0.0}, {0.0, 0.1}}) {
+    const Scene& scene = eta > 0 ? rolling : free;
     StepSettings s = packingStep(nu);
     if (nu == 0.0) s.tangentialCompliance = 0.05;  // with the compliance of each block
     StoredProblem original;
@@ -64,6 +69,9 @@ TEST(StoredProblems, RoundTripIsBitIdentical) {
     const StepAssembly as = assembleProgram(scene, s, original.conic, original.lcp);
     original.forceForm = as.forceForm;
     ASSERT_EQ(as.forceForm, nu >= 0);
+    int threes = 0;
+    for (int b = 0; b < original.lcp.blocks(); ++b) threes += original.lcp.kinStart[b + 1] - original.lcp.kinStart[b] == 3;
+    ASSERT_EQ(threes > 0, eta > 0);
     const std::string path = ::testing::TempDir() + "/gcd_roundtrip.json";
     as.forceForm ? writeProblem(path, original.lcp, s.solver) : writeProblem(path, original.conic, s.solver);
     const StoredProblem back = readProblem(path);
@@ -77,7 +85,7 @@ TEST(StoredProblems, RoundTripIsBitIdentical) {
     EXPECT_EQ(a.lcp.y, b.lcp.y) << "nu " << nu;
     EXPECT_EQ(a.lcp.sigma, b.lcp.sigma) << "nu " << nu;
     EXPECT_EQ(original.lcp.compliance, back.lcp.compliance) << "nu " << nu;
-    if (nu == 0.0) {
+    if (nu == 0.0 && eta == 0.0) {
       EXPECT_GT(back.lcp.compliance.maxCoeff(), 0.0);
       // A block without "compliance" is rigid, whichever blocks around it have one.
       nlohmann::json j;
