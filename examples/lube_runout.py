@@ -78,6 +78,9 @@ def parseArgs(argv):
     p.add_argument("--prefix", default="lube_")
     p.add_argument("--verbose", action="store_true", help="a line per step")
     p.add_argument("--replot", action="store_true", help="only redraw figures and summary.json from DIR/runs.pickle")
+    p.add_argument("--merge", nargs="+", metavar="STUDY", default=None,
+                   help="only redraw into DIR from the runs.pickle of these study directories (the same aspects and "
+                        "seed, e.g. one per --etas value run in parallel): every rule of each, in one figure")
     return p.parse_args(argv)
 
 
@@ -228,6 +231,31 @@ def main(argv):
         with open(os.path.join(args.out, "runs.pickle"), "rb") as f:
             saved = pickle.load(f)
         report(args, saved["results"], rules, saved["studySeconds"], saved["engineSettings"])
+        return
+    if args.merge:
+        results, seconds, settings, rules = None, 0.0, None, []
+        for d in args.merge:
+            with open(os.path.join(d, "runs.pickle"), "rb") as f:
+                saved = pickle.load(f)
+            seconds += saved["studySeconds"]
+            settings = settings or saved["engineSettings"]
+            if results is None:
+                results = saved["results"]
+            else:
+                for e, more in zip(results, saved["results"]):
+                    if abs(e["aspect"] - more["aspect"]) > 1e-12 or e["particles"] != more["particles"]:
+                        raise SystemExit("--merge: %s holds other columns (a = %.4f, not %.4f)" % (d, more["aspect"],
+                                                                                                  e["aspect"]))
+                    e["runs"].update(more["runs"])
+                    e["profiles"].update(more["profiles"])
+            for run in saved["results"][0]["runs"].values():
+                rule = (run["dilation"], run.get("eta", 0.0))
+                if rule not in rules:
+                    rules.append(rule)
+        settings = dict(settings, rollingResistance=sorted({eta for _, eta in rules}))
+        with open(os.path.join(args.out, "runs.pickle"), "wb") as f:
+            pickle.dump({"results": results, "studySeconds": seconds, "engineSettings": settings}, f)
+        report(args, results, rules, seconds, settings)
         return
     O = yade.wrapper.Omega()
     results = []
