@@ -222,7 +222,8 @@ def main(argv):
         ax.tick_params(labelsize=6)
     for ax in list(axes.flat)[len(names):]:
         ax.axis("off")
-    fig.suptitle("deposits at rest, %d discs, a = %.2f" % (len(column.discs), h0 / L0), fontsize=10)
+    fig.suptitle("final deposits (at rest, or at --max-tbar), %d discs, a = %.2f" % (len(column.discs), h0 / L0),
+                 fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, "deposits.png"), dpi=130)
     plt.close(fig)
