@@ -8,6 +8,7 @@
 //   --ordering auto|amd|metis|nesdis: CHOLMOD's fill-reducing ordering
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
 //            --dilation NU (non-associated sliding: the LCP with KLU), --tangential-compliance EPS,
+//            --rolling-resistance ETA (2D: every disc and wall, docs/formulation.md "Rolling resistance"),
 //            --export DIR (writes the program of every solve to DIR/bench-N.json, -stepK with --steps, docs/problem-format.md)
 #include "ContactDynamics.hpp"
 #include "SphereDynamics.hpp"
@@ -33,6 +34,7 @@ struct Options {
   unsigned long seed = 7;
   double dilation = -1.0;
   double tangentialCompliance = gcd::StepSettings{}.tangentialCompliance;
+  double rollingResistance = 0.0;
   std::string exportDirectory;
 };
 
@@ -60,6 +62,8 @@ Options parse(int argc, char** argv) {
       o.dilation = std::atof(value().c_str());
     } else if (arg == "--tangential-compliance") {
       o.tangentialCompliance = std::atof(value().c_str());
+    } else if (arg == "--rolling-resistance") {
+      o.rollingResistance = std::atof(value().c_str());
     } else if (arg == "--dimension") {
       o.dimension = std::atoi(value().c_str());
       if (o.dimension != 2 && o.dimension != 3) {
@@ -80,7 +84,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis]\n");
       std::exit(2);
     }
   }
@@ -114,13 +118,14 @@ void print(int n, const Options& opt, const Result& r, double porosity, double p
       "\"all_factorizations_seconds\": %.6f, \"solve_seconds\": %.6f, \"factor_nnz\": %ld, "
       "\"step_over_factorization\": %.2f, \"residual\": %.3e, \"non_edge_pairs\": %ld, "
       "\"triangulation\": \"%s\", \"ordering\": \"%s\", \"porosity\": %.4f, \"packing_seconds\": %.3f, "
-      "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"flow_rule_residual\": %.3e}\n",
+      "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"rolling_resistance\": %g, "
+      "\"flow_rule_residual\": %.3e}\n",
       n, opt.dimension, r.activeContacts, r.potentialContacts, r.solve.iterations, r.stepSeconds,
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
       perFactor > 0 ? r.stepSeconds / perFactor : 0.0, r.solve.residual, r.nonEdgePairs,
       opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", orderingName(opt.ordering),
-      porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, r.flowRuleResidual);
+      porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual);
   std::fflush(stdout);
 }
 
@@ -182,6 +187,8 @@ int main(int argc, char** argv) {
     spec.frictionAngle = std::atan(0.5);
     spec.seed = opt.seed;
     gcd::Scene scene = gcd::depositedBox(spec);
+    for (gcd::Disc& d : scene.discs) d.rollingResistance = opt.rollingResistance;
+    for (gcd::Wall& w : scene.walls) w.rollingResistance = opt.rollingResistance;
     const double prepSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
     double h = 0.0;
     for (const gcd::Disc& d : scene.discs) h = std::max(h, d.pos.y() + d.radius);
