@@ -27,6 +27,8 @@ import os
 import sys
 import time
 
+import numpy
+
 import yade
 
 from gcd import biaxial, collapse, softdem
@@ -206,7 +208,9 @@ def main(argv):
     names = list(deposits)
     ncol = 2
     nrow = int(math.ceil(len(names) / ncol))
-    xmax = max((d[:, 0] + d[:, 2]).max() for d, _ in deposits.values())
+    # x up to the farthest 99.5th percentile of the grains' fronts: a few grains thrown far would squash the
+    # deposits to a line (their positions are in the run-out's p99 and in summary.json)
+    xmax = max(float(numpy.percentile(d[:, 0] + d[:, 2], 99.5)) for d, _ in deposits.values())
     fig, axes = plt.subplots(nrow, ncol, figsize=(12, 1.9 * nrow + 0.5), squeeze=False)
     for k, name in enumerate(names):
         ax = axes.flat[k]
