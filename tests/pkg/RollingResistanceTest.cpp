@@ -133,6 +133,31 @@ INSTANTIATE_TEST_SUITE_P(Slope, RollingIncline,
                          ::testing::Values(InclineRoll{5.0, false}, InclineRoll{10.0, false},
                                            InclineRoll{12.0, true}, InclineRoll{20.0, true}));
 
+// The static limit: a disc on an incline is held by its rolling moment below tan(beta) = eta (an equilibrium
+// with the moment r m g sin(beta)); above it nothing can hold it and the increment is a mechanism.
+TEST(RollingResistance, StaticLimitHoldsBelowTheAngleAndIsAMechanismAbove) {
+  const double eta = 0.2;
+  for (const double degrees : {8.0, 14.0}) {
+    const double beta = degrees * kPi / 180.0;
+    RollingDisc rd(eta, beta);
+    rd.settings.mode = StepMode::Static;
+    rd.settings.dt = 1.0;
+    const StepResult r = ContactDynamics(rd.settings).step(rd.scene);
+    const Disc& d = rd.scene.discs[0];
+    if (std::tan(beta) < eta) {
+      ASSERT_EQ(r.solve.status, SolverStatus::Solved) << degrees;
+      const ContactResult& c = r.contacts[0];
+      EXPECT_NEAR(c.p, d.mass * kG * std::cos(beta), 1e-6 * d.mass * kG);
+      EXPECT_NEAR(std::abs(c.q), d.mass * kG * std::sin(beta), 1e-6 * d.mass * kG);
+      EXPECT_NEAR(std::abs(c.m), RollingDisc::r * d.mass * kG * std::sin(beta), 1e-6 * d.mass * kG * RollingDisc::r);
+      EXPECT_LT(std::abs(c.m), c.rollingLimit * c.p);
+      EXPECT_LT((r.discs[0].pos - d.pos).norm(), 1e-6 * RollingDisc::r);  // held (up to the regularisation)
+    } else {
+      EXPECT_EQ(r.solve.status, SolverStatus::Unbounded) << degrees << ": " << toString(r.solve.status);
+    }
+  }
+}
+
 // YADE's pair rule: min(eta_a r_a, eta_b r_b); none unless both sides have a moment (eta > 0; a wall
 // without one, the default, leaves its discs rolling freely); locked when either side is.
 TEST(RollingResistance, PairLimitFollowsYadesRule) {
