@@ -154,7 +154,7 @@ StepResult ContactDynamics::stepOnce(const Scene& scene) {
     for (int k = 0; k < J.ndofs; ++k) {
       out.closing += J.BN[k] * d[k];
       out.slip += J.BT[k] * d[k];
-      if (!(out.wall && k == 3)) out.rolling += J.BR[k] * d[k];
+      out.rolling += J.BR[k] * d[k];
     }
     if (!as.previousTangential.empty() && lcp_.kinStart[b + 1] - lcp_.kinStart[b] >= 2)  // R_t (q - q_prev)
       out.elasticSlip = lcp_.compliance[lcp_.kinStart[b] + 1] * (out.q - as.previousTangential[c]) /

@@ -166,7 +166,7 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
   as.previousTangential.clear();
   bool force = form == AssemblyForm::Force;
   for (size_t c = 0; c < contacts.size(); ++c) {
-    const double mu = contactFriction(scene, contacts[c], s.model);
+    const double mu = as.mu[c] = contactFriction(scene, contacts[c], s.model);
     as.rollingLimit[c] = contactRollingLimit(scene, contacts[c], s.model);
     force = force || (s.dilation >= 0 && mu > 0 && s.dilation < mu) || as.rollingLimit[c] > 0;
   }
@@ -218,9 +218,8 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
   double bn[6], bt[6], br[6];
   for (size_t c = 0; c < contacts.size(); ++c) {
     const PotentialContact& pc = contacts[c];
-    const double mu = contactFriction(scene, pc, s.model);
+    const double mu = as.mu[c];
     const double nu = force && s.dilation >= 0 ? std::min(s.dilation, mu) : mu;
-    as.mu[c] = mu;
     const ContactJacobian J = contactJacobian(scene, pc, as);
     const bool friction = mu > 0;
     const bool rolling = as.rollingLimit[c] > 0;
@@ -235,7 +234,7 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
         const double presc = as.prescribed[disc][k % 3];
         cN += J.BN[k] * presc;
         cT += J.BT[k] * presc;
-        if (!wallDof) cR += J.BR[k] * presc;
+        cR += J.BR[k] * presc;
         continue;
       }
       if (J.BN[k] == 0.0 && (!friction || J.BT[k] == 0.0) && (!rolling || J.BR[k] == 0.0)) continue;
@@ -243,7 +242,7 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
       dofs[nfree] = u;
       bn[nfree] = J.BN[k] * sc;
       bt[nfree] = friction ? J.BT[k] * sc : 0.0;
-      br[nfree] = rolling && !wallDof ? J.BR[k] * as.dofScale[u] : 0.0;
+      br[nfree] = rolling ? J.BR[k] * as.dofScale[u] : 0.0;  // radians: no length scale
       freeRolling = freeRolling || br[nfree] != 0.0;
       ++nfree;
     }

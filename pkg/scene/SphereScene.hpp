@@ -9,7 +9,6 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 namespace gcd {

@@ -103,43 +103,36 @@ void LcpKkt::blockInverses(const Eigen::VectorXd& d) {
         for (int r = 0; r < nr; ++r) v += d[r0 + r] * ps[i * nr + r] * ph[j * nr + r];
         w[i * k + j] = v;
       }
+    // The inverse is of W + diag(rho + R) (R the compliance, if any); the refinement's W is W + R.
     const int k0 = pb.kinStart[b];
     const bool compliant = pb.compliance.size() > 0;
-    if (k == 3) {
-      double rhoK[3];
-      for (int i = 0; i < 3; ++i) rhoK[i] = rho + (compliant ? pb.compliance[k0 + i] : 0.0);
-      inverse3(&d[r0], ps, ph, nr, rhoK, x);
-      if (compliant)
-        for (int i = 0; i < 3; ++i) w[i * 3 + i] += pb.compliance[k0 + i];
-      continue;
-    }
-    const double rho0 = rho + (compliant ? pb.compliance[k0] : 0.0);
+    double rhoK[LcpProblem::kMaxForces];
+    for (int i = 0; i < k; ++i) rhoK[i] = rho + (compliant ? pb.compliance[k0 + i] : 0.0);
     if (k == 1) {
-      x[0] = 1.0 / (w[0] + rho0);
-      if (compliant) w[0] += pb.compliance[k0];
-      continue;
+      x[0] = 1.0 / (w[0] + rhoK[0]);
+    } else if (k == 2) {
+      const double rho0 = rhoK[0], rho1 = rhoK[1];
+      // det(Psi D Phi' + rho I) by Cauchy-Binet, sum_{r<t} d_r d_t det[psi_r psi_t] det[phi_r phi_t]
+      // + rho sum_r d_r psi_r'phi_r + rho^2: a sliding contact's W is rank-one dominated (d_r ~ 1e15 on
+      // one row), and a e - b c would cancel to noise.
+      // With the compliance R: det(W + diag(rho + R)) = det W + rho_1 W_00 + rho_0 W_11 + rho_0 rho_1.
+      double det = rho0 * rho1;
+      for (int r = 0; r < nr; ++r) {
+        det += d[r0 + r] * (rho1 * ps[r] * ph[r] + rho0 * ps[nr + r] * ph[nr + r]);
+        for (int t = r + 1; t < nr; ++t)
+          det += d[r0 + r] * d[r0 + t] * (ps[r] * ps[nr + t] - ps[t] * ps[nr + r]) *
+                 (ph[r] * ph[nr + t] - ph[t] * ph[nr + r]);
+      }
+      const double a = w[0] + rho0, bb = w[1], c = w[2], e = w[3] + rho1;
+      x[0] = e / det;
+      x[1] = -bb / det;
+      x[2] = -c / det;
+      x[3] = a / det;
+    } else {
+      inverse3(&d[r0], ps, ph, nr, rhoK, x);
     }
-    const double rho1 = rho + (compliant ? pb.compliance[k0 + 1] : 0.0);
-    // det(Psi D Phi' + rho I) by Cauchy-Binet, sum_{r<t} d_r d_t det[psi_r psi_t] det[phi_r phi_t]
-    // + rho sum_r d_r psi_r'phi_r + rho^2: a sliding contact's W is rank-one dominated (d_r ~ 1e15 on
-    // one row), and a e - b c would cancel to noise.
-    // With the compliance R: det(W + diag(rho + R)) = det W + rho_1 W_00 + rho_0 W_11 + rho_0 rho_1.
-    double det = rho0 * rho1;
-    for (int r = 0; r < nr; ++r) {
-      det += d[r0 + r] * (rho1 * ps[r] * ph[r] + rho0 * ps[nr + r] * ph[nr + r]);
-      for (int t = r + 1; t < nr; ++t)
-        det += d[r0 + r] * d[r0 + t] * (ps[r] * ps[nr + t] - ps[t] * ps[nr + r]) *
-               (ph[r] * ph[nr + t] - ph[t] * ph[nr + r]);
-    }
-    const double a = w[0] + rho0, bb = w[1], c = w[2], e = w[3] + rho1;
-    x[0] = e / det;
-    x[1] = -bb / det;
-    x[2] = -c / det;
-    x[3] = a / det;
-    if (compliant) {  // the refinement's W is W + R
-      w[0] += pb.compliance[k0];
-      w[3] += pb.compliance[k0 + 1];
-    }
+    if (compliant)
+      for (int i = 0; i < k; ++i) w[i * k + i] += pb.compliance[k0 + i];
   }
 }
 
