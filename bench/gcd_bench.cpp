@@ -119,13 +119,14 @@ void print(int n, const Options& opt, const Result& r, double porosity, double p
       "\"step_over_factorization\": %.2f, \"residual\": %.3e, \"non_edge_pairs\": %ld, "
       "\"triangulation\": \"%s\", \"ordering\": \"%s\", \"porosity\": %.4f, \"packing_seconds\": %.3f, "
       "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"rolling_resistance\": %g, "
-      "\"flow_rule_residual\": %.3e}\n",
+      "\"flow_rule_residual\": %.3e, \"linear_solves\": %d, \"substitution_seconds\": %.6f}\n",
       n, opt.dimension, r.activeContacts, r.potentialContacts, r.solve.iterations, r.stepSeconds,
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
       perFactor > 0 ? r.stepSeconds / perFactor : 0.0, r.solve.residual, r.nonEdgePairs,
       opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", orderingName(opt.ordering),
-      porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual);
+      porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
+      r.solve.solves, r.solve.substitutionSeconds);
   std::fflush(stdout);
 }
 

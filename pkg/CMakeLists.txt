@@ -18,6 +18,7 @@ add_library(gcd_core STATIC
   solver/KluSolver.cpp
   solver/LcpKkt.cpp
   solver/LcpProblem.cpp
+  solver/LinearSolver.cpp
   solver/Orthant.cpp
   solver/ProblemIO.cpp
   solver/ReducedMatrix.cpp

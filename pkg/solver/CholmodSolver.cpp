@@ -77,7 +77,7 @@ class CholmodSolver final : public LinearSolver {
     return ok != 0 && common_.status == CHOLMOD_OK && factor_->minor == factor_->n;
   }
 
-  void solve(const double* b, double* x) override {
+  void substitute(const double* b, double* x) override {
     std::memcpy(rhs_->x, b, sizeof(double) * static_cast<size_t>(n_));
     // cholmod_solve2 reuses solution_ and its workspaces between calls: no allocation per iteration.
     cholmod_solve2(CHOLMOD_A, factor_, rhs_, nullptr, &solution_, nullptr, &y_, &e_, &common_);

@@ -40,6 +40,8 @@ class ConicKkt final : public KktSystem {
   void direction(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                  const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
                  Eigen::VectorXd& dz) override;
+  void refine(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z, const Eigen::VectorXd& d,
+              double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) override;
   void keepDirection() override { keepDy_ = dy_; }
   void restoreDirection() override { dy_ = keepDy_; }
   void step(double alpha) override { *y_ += alpha * dy_; }
@@ -50,6 +52,7 @@ class ConicKkt final : public KktSystem {
   bool diverged(const Eigen::VectorXd& s, const Eigen::VectorXd& z, double bound) const override;
   int solves() const override { return solves_; }
   long factorNnz() const override { return linear_->factorNnz(); }
+  double substitutionSeconds() const override { return linear_->substitutionSeconds(); }
 
  private:
   void solveReduced(const CompositeCone& cones, const Eigen::VectorXd& r1, const Eigen::VectorXd& r2,

@@ -30,7 +30,7 @@ class DenseSolver final : public LinearSolver {
     llt_.compute(matrix_);
     return llt_.info() == Eigen::Success;
   }
-  void solve(const double* b, double* x) override {
+  void substitute(const double* b, double* x) override {
     const int n = pattern_->n;
     rhs_ = Eigen::Map<const Eigen::VectorXd>(b, n);  // b and x may alias
     Eigen::Map<Eigen::VectorXd> out(x, n);

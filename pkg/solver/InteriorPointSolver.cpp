@@ -28,6 +28,7 @@ void SolveInfo::accumulateCost(const SolveInfo& later) {
   solves += later.solves;
   analyseSeconds += later.analyseSeconds;
   factorizationSeconds += later.factorizationSeconds;
+  substitutionSeconds += later.substitutionSeconds;
   solveSeconds += later.solveSeconds;
 }
 
@@ -95,6 +96,7 @@ SolveInfo InteriorPointSolver::solve(const LcpProblem& pb, LcpSolution& sol) {
 // The algorithm. (s, z) are the complementarity pairs of the KKT system's rows.
 SolveInfo InteriorPointSolver::run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::VectorXd& z, SolveInfo info) {
   startSeconds_ = now();
+  startSubstitution_ = kkt.substitutionSeconds();
   const int m = kkt.rows();
   kkt.prepare(info);
   kkt.buildCones(cones_);
@@ -130,7 +132,10 @@ SolveInfo InteriorPointSolver::run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::Ve
     // residuals.
     if (!cones_.updateScaling(s, z, settings_.dualRegularization) || !factor(kkt, &s, &z, info))
       return finish(kkt, s, z, SolverStatus::NumericalError, progress, info);
-    const double refinementTarget = 0.1 * std::min(settings_.tolerance, info.residual);
+    // An inexact Newton direction: its error a hundredth of the residual it is to reduce (and a tenth of the
+    // tolerance near the end) does not slow the iteration, and spares most refinement solves while the
+    // residual is large.
+    const double refinementTarget = std::max(0.1 * settings_.tolerance, 0.01 * info.residual);
     const double alpha = std::min(1.0, settings_.stepFraction * searchDirection(kkt, s, z, mu, refinementTarget));
     info.stepLengths.push_back(alpha);
     // No progress for three iterations: the directions are no longer accurate enough to move.
@@ -237,8 +242,13 @@ double InteriorPointSolver::searchDirection(KktSystem& kkt, const Eigen::VectorX
     keepD_ = d_;
     kkt.keepDirection();
     cones_.gondzioCorrection(s, z, ds_, dz_, trial, 0.1 * sigmaMu, 10.0 * sigmaMu, d_);
-    kkt.direction(cones_, s, z, d_, refinementTarget, ds_, dz_);
-    const double alphaNew = cones_.stepLength(s, ds_, z, dz_);
+    // Judged on its first solve and refined only when it is kept: a rejected corrector costs one solve.
+    kkt.direction(cones_, s, z, d_, kNoRefinement, ds_, dz_);
+    double alphaNew = cones_.stepLength(s, ds_, z, dz_);
+    if (alphaNew >= 1.01 * alphaMax) {
+      kkt.refine(cones_, s, z, d_, refinementTarget, ds_, dz_);
+      alphaNew = cones_.stepLength(s, ds_, z, dz_);
+    }
     if (alphaNew >= 1.01 * alphaMax) {
       alphaMax = alphaNew;
     } else {
@@ -277,6 +287,7 @@ SolveInfo InteriorPointSolver::finish(KktSystem& kkt, Eigen::VectorXd& s, Eigen:
   else if (proof != SolverStatus::Unsolved) status = proof;
   info.status = status;
   info.solves = kkt.solves();
+  info.substitutionSeconds = kkt.substitutionSeconds() - startSubstitution_;
   info.solveSeconds = now() - startSeconds_;
   return info;
 }

@@ -90,6 +90,7 @@ class InteriorPointSolver {
   Eigen::VectorXd bestS_;   ///< (m) best iterate
   Eigen::VectorXd bestZ_;   ///< (m)
   double startSeconds_ = 0.0;  ///< clock at the start of the current solve
+  double startSubstitution_ = 0.0;  ///< the KKT system's substitution seconds at the start of the solve
 };
 
 }  // namespace gcd

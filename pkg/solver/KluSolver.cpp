@@ -43,7 +43,7 @@ class KluSolver final : public LinearSolver {
     return numeric_ != nullptr && common_.status == KLU_OK;
   }
 
-  void solve(const double* b, double* x) override {
+  void substitute(const double* b, double* x) override {
     const int n = pattern_->n;
     if (x != b) std::copy(b, b + n, x);
     klu_solve(symbolic_, numeric_, n, 1, x, &common_);

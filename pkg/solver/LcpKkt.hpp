@@ -44,6 +44,8 @@ class LcpKkt final : public KktSystem {
   void direction(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                  const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
                  Eigen::VectorXd& dz) override;
+  void refine(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z, const Eigen::VectorXd& d,
+              double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) override;
   void keepDirection() override;
   void restoreDirection() override;
   void step(double alpha) override;
@@ -54,6 +56,7 @@ class LcpKkt final : public KktSystem {
   bool diverged(const Eigen::VectorXd& s, const Eigen::VectorXd& z, double bound) const override;
   int solves() const override { return solves_; }
   long factorNnz() const override { return linear_->factorNnz(); }
+  double substitutionSeconds() const override { return linear_->substitutionSeconds(); }
 
  private:
   void blockInverses(const Eigen::VectorXd& d);

@@ -27,10 +27,19 @@ class LinearSolver {
   /// Numeric factorisation of the matrix with the analysed pattern and `values` (nnz, in pattern order).
   /// Returns false when the matrix is not numerically positive definite (Cholesky) or singular (LU).
   virtual bool factor(const double* values) = 0;
-  /// x = K^{-1} b, with the last factorisation; b and x have size n and may alias.
-  virtual void solve(const double* b, double* x) = 0;
+  /// x = K^{-1} b, with the last factorisation; b and x have size n and may alias. Timed.
+  void solve(const double* b, double* x);
   /// Nonzeros of the factor L (after factor()).
   virtual long factorNnz() const = 0;
+  /// Seconds spent in solve() since this solver was made.
+  double substitutionSeconds() const { return substitutionSeconds_; }
+
+ protected:
+  /// The forward and back substitutions of solve().
+  virtual void substitute(const double* b, double* x) = 0;
+
+ private:
+  double substitutionSeconds_ = 0.0;
 };
 
 /// Supernodal/simplicial sparse Cholesky from SuiteSparse CHOLMOD, with the given ordering.

@@ -40,6 +40,7 @@ struct SolveInfo {
   std::vector<double> stepLengths;      ///< step length of each iteration
   double analyseSeconds = 0.0;          ///< symbolic analysis (0 when reused from the previous solve)
   double factorizationSeconds = 0.0;    ///< all numeric factorisations of this solve
+  double substitutionSeconds = 0.0;     ///< all forward/back substitutions (the `solves`) of this solve
   double solveSeconds = 0.0;            ///< whole solve, including the above
   long factorNnz = 0;                   ///< nonzeros of the Cholesky factor
   int rows = 0;                         ///< constraint rows

@@ -41,7 +41,7 @@ class UmfpackSolver final : public LinearSolver {
     return status == UMFPACK_OK;
   }
 
-  void solve(const double* b, double* x) override {
+  void substitute(const double* b, double* x) override {
     // UMFPACK needs distinct input and output arrays.
     rhs_.assign(b, b + pattern_->n);
     umfpack_di_solve(UMFPACK_A, pattern_->colPtr.data(), pattern_->rowIdx.data(), values_, x, rhs_.data(),
