@@ -1,5 +1,6 @@
 // gcd-bench: one dynamic step of a settled polydisperse packing (d_max/d_min = 2.3) in a box under gravity,
-// dt = 0.04 sqrt(h/g). Prints one JSON line per size. Not a test: its figures go into issue notes.
+// dt = 0.04 sqrt(h/g). Prints one JSON line per size, with the step's optimality conditions checked from the
+// reported forces (kkt_*) and the process's peak resident memory. Not a test: its figures go into issue notes.
 //
 //   gcd-bench                 1,500 and 26,000 discs
 //   gcd-bench --particles N   one size
@@ -12,6 +13,7 @@
 //            --export DIR (writes the program of every solve to DIR/bench-N.json, -stepK with --steps, docs/problem-format.md)
 #include "ContactDynamics.hpp"
 #include "SphereDynamics.hpp"
+#include "StepCheck.hpp"
 #include "util/Packing.hpp"
 #include "util/SpherePacking.hpp"
 
@@ -22,6 +24,8 @@
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <sys/resource.h>
 
 namespace {
 
@@ -107,9 +111,29 @@ const char* orderingName(gcd::Ordering o) {
   return "?";
 }
 
+// The step's optimality conditions checked from the scene and the reported forces alone (StepCheck.hpp):
+// equilibrium, cone, penetration and complementarity. A non-associated step dilates by nu |slip|, not mu
+// |slip|: its penetration and flow-rule residual come from FlowRuleCheck (StepResult).
+struct Check {
+  double equilibrium, cone, penetration, complementarity;
+};
+
+template <class Report, class Result>
+Check check(const Report& k, const Result& r, bool associated) {
+  if (associated) return {k.equilibrium, k.cone, k.penetration, k.complementarity};
+  return {k.equilibrium, k.cone, r.penetration, r.flowRuleResidual};
+}
+
+double peakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;  // kB on Linux
+}
+
 // The JSON line of one size (2D StepResult or 3D SphereStepResult).
 template <class Result>
-void print(int n, const Options& opt, const Result& r, double porosity, double prepSeconds, double dt) {
+void print(int n, const Options& opt, const Result& r, const Check& kkt, double porosity, double prepSeconds,
+           double dt) {
   const double perFactor = r.solve.factorizations ? r.solve.factorizationSeconds / r.solve.factorizations : 0;
   std::printf(
       "{\"particles\": %d, \"dimension\": %d, \"active_contacts\": %d, \"potential_contacts\": %d, "
@@ -119,14 +143,17 @@ void print(int n, const Options& opt, const Result& r, double porosity, double p
       "\"step_over_factorization\": %.2f, \"residual\": %.3e, \"non_edge_pairs\": %ld, "
       "\"triangulation\": \"%s\", \"ordering\": \"%s\", \"porosity\": %.4f, \"packing_seconds\": %.3f, "
       "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"rolling_resistance\": %g, "
-      "\"flow_rule_residual\": %.3e, \"linear_solves\": %d, \"substitution_seconds\": %.6f}\n",
+      "\"flow_rule_residual\": %.3e, \"linear_solves\": %d, \"substitution_seconds\": %.6f, "
+      "\"iterations\": %d, \"peak_rss_mb\": %.1f, \"kkt_equilibrium\": %.3e, \"kkt_cone\": %.3e, "
+      "\"kkt_penetration\": %.3e, \"kkt_complementarity\": %.3e}\n",
       n, opt.dimension, r.activeContacts, r.potentialContacts, r.solve.iterations, r.stepSeconds,
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
       perFactor > 0 ? r.stepSeconds / perFactor : 0.0, r.solve.residual, r.nonEdgePairs,
       opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", orderingName(opt.ordering),
       porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
-      r.solve.solves, r.solve.substitutionSeconds);
+      r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), kkt.equilibrium, kkt.cone,
+      kkt.penetration, kkt.complementarity);
   std::fflush(stdout);
 }
 
@@ -143,6 +170,8 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   return settings;
 }
 
+// opt.steps steps; the last one is returned without being applied, so that it can be checked against the
+// scene it started from.
 template <class Dynamics, class Scene>
 auto runSteps(const Options& opt, int n, Dynamics& dynamics, Scene& scene) {
   decltype(dynamics.step(scene)) r;
@@ -150,7 +179,7 @@ auto runSteps(const Options& opt, int n, Dynamics& dynamics, Scene& scene) {
     const std::string stem = "bench-" + std::to_string(n) + (opt.steps > 1 ? "-step" + std::to_string(k) : "");
     dynamics.setExport(opt.exportDirectory, stem);
     r = dynamics.step(scene);
-    if (!r.solved()) break;
+    if (!r.solved() || k + 1 == opt.steps) break;
     Dynamics::apply(r, scene);
   }
   return r;
@@ -177,7 +206,8 @@ int main(int argc, char** argv) {
       const gcd::StepSettings settings = benchSettings(opt, h, gcd::Vec3(0, 0, -1));
       gcd::SphereDynamics dynamics(settings);
       const gcd::SphereStepResult r = runSteps(opt, n, dynamics, scene);
-      print(n, opt, r, gcd::spherePorosity(scene.spheres, spec.width, spec.depth, 0.8 * h), prepSeconds, settings.dt);
+      const Check kkt = check(gcd::checkSphereKkt(scene, settings, r), r, opt.dilation < 0);
+      print(n, opt, r, kkt, gcd::spherePorosity(scene.spheres, spec.width, spec.depth, 0.8 * h), prepSeconds, settings.dt);
       continue;
     }
     gcd::DepositionSpec spec;
@@ -196,7 +226,8 @@ int main(int argc, char** argv) {
     const gcd::StepSettings settings = benchSettings(opt, h, gcd::Vec3(0, -1, 0));
     gcd::ContactDynamics dynamics(settings);
     const gcd::StepResult r = runSteps(opt, n, dynamics, scene);
-    print(n, opt, r, gcd::porosity(scene.discs, spec.width, 0.8 * h), prepSeconds, settings.dt);
+    const Check kkt = check(gcd::checkKkt(scene, settings, r), r, opt.dilation < 0);
+    print(n, opt, r, kkt, gcd::porosity(scene.discs, spec.width, 0.8 * h), prepSeconds, settings.dt);
   }
   return 0;
 }

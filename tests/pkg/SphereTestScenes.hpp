@@ -3,6 +3,7 @@
 #pragma once
 
 #include "SphereDynamics.hpp"
+#include "StepCheck.hpp"
 #include "util/Packing.hpp"
 #include "util/SpherePacking.hpp"
 
@@ -63,66 +64,5 @@ inline StepSettings sphereStep() {
   return s;
 }
 
-struct SphereKktReport {
-  double equilibrium = 0.0;      ///< max |M-bar dx - f-bar - contact forces| over free DOFs / force scale
-  double penetration = 0.0;      ///< max (closing + mu |slip| - g0) / mean radius, > 0 only if violated
-  double cone = 0.0;             ///< max (|q| - mu p, -p, |q . n|) / force scale
-  double complementarity = 0.0;  ///< max p (g0 - closing - mu |slip|) / (force scale * mean radius)
-  std::string worst;             ///< where the equilibrium residual is largest
-};
-
-/// Checks a dynamic (or static) step of `scene` from its result alone: equilibrium of every free DOF with
-/// the reported forces (torques r n x q), the friction cone, the associated-rule constraint, complementarity.
-inline SphereKktReport checkSphereKkt(const SphereScene& scene, const StepSettings& s, const SphereStepResult& r) {
-  SphereKktReport k;
-  const int n = static_cast<int>(scene.spheres.size());
-  std::vector<Vec3> force(n, Vec3::Zero()), torque(n, Vec3::Zero());
-  double fScale = 0.0, pMax = 0.0;
-  for (const SphereContactResult& c : r.contacts) pMax = std::max(pMax, c.p);
-  for (const Sphere& sp : scene.spheres) fScale = std::max(fScale, sp.mass * s.gravity.norm() + sp.force.norm());
-  fScale = std::max({fScale, pMax, 1e-12});
-  const double L = meanRadius(scene);
-  for (const SphereContactResult& c : r.contacts) {
-    const Vec3& nn = c.normal;
-    if (c.wall) {
-      force[c.indexA] += c.p * nn - c.q;
-      torque[c.indexA] += scene.spheres[c.indexA].radius * nn.cross(c.q);
-    } else {
-      force[c.indexA] += -c.p * nn - c.q;
-      force[c.indexB] += c.p * nn + c.q;
-      torque[c.indexA] += -scene.spheres[c.indexA].radius * nn.cross(c.q);
-      torque[c.indexB] += -scene.spheres[c.indexB].radius * nn.cross(c.q);
-    }
-    k.cone = std::max({k.cone, (c.q.norm() - c.mu * c.p) / fScale, -c.p / fScale, std::abs(c.q.dot(nn)) / fScale});
-    const double room = c.gap - c.closing - c.mu * c.slip.norm();
-    k.penetration = std::max(k.penetration, -room / L);
-    k.complementarity = std::max(k.complementarity, std::abs(c.p * room) / (fScale * L));
-  }
-  const bool dynamic = s.mode == StepMode::Dynamic;
-  const double hf = dynamic ? 1.0 / (s.theta * s.dt * s.dt) : 0.0;
-  for (int i = 0; i < n; ++i) {
-    const Sphere& sp = scene.spheres[i];
-    const SphereState& o = r.spheres[i];
-    for (int a = 0; a < 6; ++a) {
-      const bool rot = a >= 3;
-      const int axis = a % 3;
-      if (sp.blocked & (1 << a)) continue;
-      if (rot && s.model != ContactModel::Rolling) continue;
-      const double v0 = rot ? sp.angVel[axis] : sp.vel[axis];
-      const double v1 = rot ? o.angVel[axis] : o.vel[axis];
-      const double dx = dynamic ? s.dt * (s.theta * v1 + (1 - s.theta) * v0) : (rot ? 0.0 : o.pos[axis] - sp.pos[axis]);
-      if (!dynamic && rot) continue;  // the static limit's rotations: checked through the forces alone
-      const double m = rot ? sp.inertia : sp.mass;
-      const double fext = rot ? sp.torque[axis] : sp.force[axis] + sp.mass * s.gravity[axis];
-      const double contact = rot ? torque[i][axis] : force[i][axis];
-      const double e = std::abs(m * hf * dx - (fext + m * hf * v0 * s.dt) - contact) / fScale;
-      if (e > k.equilibrium) {
-        k.equilibrium = e;
-        k.worst = "sphere " + std::to_string(sp.id) + " dof " + std::to_string(a);
-      }
-    }
-  }
-  return k;
-}
 
 }  // namespace gcd::test
