@@ -11,6 +11,9 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <unordered_map>
+#include <utility>
 
 namespace bp = boost::python;
 
@@ -74,30 +77,153 @@ YadeStepper::YadeStepper(const bp::dict& d) {
   validateSettings(settings_);
 }
 
-int YadeStepper::sceneDimension(const bp::object& O) const {
+// One Sphere body as read in the single pass over O.bodies, before the scene's dimension is known.
+struct GrainRecord {
+  int id;
+  bp::object state;
+  std::string blocked;
+  Vector3 pos, vel, angVel, inertia, force, torque;
+  Quaternion ori;
+  double radius, mass, friction, rolling;
+};
+
+// A Wall body before its sense is resolved (sense 0: the side the grains are on).
+struct PendingWall {
+  int id;
+  int axis;
+  int sense;
+  bp::object state;
+  Vector3 pos;
+  Vector3 vel;
+  double friction;
+  bool forceControlled;
+  double force;  // along +axis
+  double mass;
+  double rollingResistance;
+};
+
+namespace {
+
+// Friction angle and rolling resistance of each material, read once per material and pass: bodies share
+// materials. The cache holds the material objects, so that their addresses stay theirs while it lives.
+class MaterialCache {
+ public:
+  explicit MaterialCache(double rollingOverride) : override_(rollingOverride) {}
+  std::pair<double, double> of(const bp::object& body, int id) {
+    bp::object mat = body.attr("mat");
+    const auto it = entries_.find(mat.ptr());
+    if (it != entries_.end()) return it->second.second;
+    const std::pair<double, double> values{frictionAngle(body, id), rollingResistance(body, id, override_)};
+    entries_.emplace(mat.ptr(), std::make_pair(mat, values));
+    return values;
+  }
+
+ private:
+  double override_;
+  std::unordered_map<PyObject*, std::pair<bp::object, std::pair<double, double>>> entries_;
+};
+
+PendingWall readWall(const bp::object& b, const bp::object& state, const bp::object& forceOf, int id,
+                     MaterialCache& materials) {
+  const bp::object shape = b.attr("shape");
+  const int axis = bp::extract<int>(shape.attr("axis"));
+  // A wall free along its own axis (blockedDOFs without that letter) is a force-controlled platen, loaded by
+  // its O.forces force along the axis; otherwise it moves with its velocity.
+  const bool free = blockedOf(state).find("xyz"[axis]) == std::string::npos;
+  const Vector3 f = bp::extract<Vector3>(forceOf(id));
+  const auto [friction, rolling] = materials.of(b, id);
+  return {id, axis, bp::extract<int>(shape.attr("sense")), state, bp::extract<Vector3>(state.attr("pos")),
+          bp::extract<Vector3>(state.attr("vel")), friction, free, f[axis], bp::extract<double>(state.attr("mass")),
+          rolling};
+}
+
+// The wall's sense: its own, or for sense 0 the side the grains (positions along its axis) are on.
+int wallSense(const PendingWall& pw, const std::vector<double>& along, const char* grains) {
+  if (pw.sense != 0) return pw.sense;
+  int above = 0, below = 0;
+  for (double x : along) (x >= pw.pos[pw.axis] ? above : below)++;
+  if (above > 0 && below > 0)
+    bodyError(pw.id, std::string("a Wall with sense 0 and ") + grains + " on both sides: give it sense +1 or -1");
+  return below > 0 ? -1 : 1;
+}
+
+PyObject* shapeClass(const char* name) {
+  const bp::object cls = bp::import("yade.wrapper").attr(name);
+  Py_INCREF(cls.ptr());  // kept for the process
+  return cls.ptr();
+}
+
+// One pass over the bodies: the Sphere bodies into `grains`, the walls returned; anything else is an error
+// naming the body. Shapes are told apart by their Python type (a pointer comparison), forces read through
+// O.forces' bound methods, materials once each.
+std::vector<PendingWall> readBodies(const bp::object& O, double rollingOverride, std::vector<GrainRecord>& grains) {
+  if (bp::extract<bool>(O.attr("periodic")))
+    throw InputError("the scene is periodic (O.periodic = True): periodic cells are not supported yet");
+  // The classes live as long as the yade.wrapper module, i.e. the process: plain pointers, no reference
+  // held by a static object (whose destructor would run after the interpreter has gone).
+  static PyObject* const sphereType = shapeClass("Sphere");
+  static PyObject* const wallType = shapeClass("Wall");
   const bp::object bodies = O.attr("bodies");
+  const bp::object forces = O.attr("forces");
+  const bp::object forceOf = forces.attr("f"), torqueOf = forces.attr("t");
+  MaterialCache materials(rollingOverride);
   const long nb = bp::len(bodies);
+  grains.clear();
+  grains.reserve(static_cast<size_t>(nb));
+  std::vector<PendingWall> walls;
+  for (long k = 0; k < nb; ++k) {
+    const bp::object b = bodies[k];
+    if (b.is_none()) continue;
+    const int id = bp::extract<int>(b.attr("id"));
+    if (bp::extract<bool>(b.attr("isClump")) || bp::extract<bool>(b.attr("isClumpMember")))
+      bodyError(id, "clumps are not supported yet");
+    const bp::object shape = b.attr("shape");
+    const PyObject* type = reinterpret_cast<PyObject*>(Py_TYPE(shape.ptr()));
+    const bp::object state = b.attr("state");
+    if (type == wallType) {
+      walls.push_back(readWall(b, state, forceOf, id, materials));
+      continue;
+    }
+    if (type != sphereType)
+      bodyError(id, "shape " + className(shape) + " is not supported (gcd handles Sphere and Wall)");
+    GrainRecord g;
+    g.id = id;
+    g.state = state;
+    g.blocked = blockedOf(state);
+    g.pos = bp::extract<Vector3>(state.attr("pos"));
+    g.ori = bp::extract<Quaternion>(state.attr("ori"));
+    g.vel = bp::extract<Vector3>(state.attr("vel"));
+    g.angVel = bp::extract<Vector3>(state.attr("angVel"));
+    g.inertia = bp::extract<Vector3>(state.attr("inertia"));
+    g.force = bp::extract<Vector3>(forceOf(id));
+    g.torque = bp::extract<Vector3>(torqueOf(id));
+    g.radius = bp::extract<double>(shape.attr("radius"));
+    g.mass = bp::extract<double>(state.attr("mass"));
+    std::tie(g.friction, g.rolling) = materials.of(b, id);
+    grains.push_back(std::move(g));
+  }
+  return walls;
+}
+
+}  // namespace
+
+int YadeStepper::sceneDimension(const std::vector<GrainRecord>& grains) const {
   int disc = -1, sphere = -1;
   std::string discBlocked, sphereBlocked;
   bool flat = true;
-  for (long k = 0; k < nb; ++k) {
-    const bp::object b = bodies[k];
-    if (b.is_none() || className(b.attr("shape")) != "Sphere") continue;
-    const int id = bp::extract<int>(b.attr("id"));
-    const bp::object state = b.attr("state");
-    const std::string blocked = blockedOf(state);
-    if (holds(blocked, "xyzXYZ")) {  // kinematic: neither 2D nor 3D
-      flat = flat && bp::extract<Vector3>(state.attr("pos"))().z() == 0.0;
+  for (const GrainRecord& g : grains) {
+    if (holds(g.blocked, "xyzXYZ")) {  // kinematic: neither 2D nor 3D
+      flat = flat && g.pos.z() == 0.0;
       continue;
     }
-    if (holds(blocked, "zXY")) {
+    if (holds(g.blocked, "zXY")) {
       if (disc < 0) {
-        disc = id;
-        discBlocked = blocked;
+        disc = g.id;
+        discBlocked = g.blocked;
       }
     } else if (sphere < 0) {
-      sphere = id;
-      sphereBlocked = blocked;
+      sphere = g.id;
+      sphereBlocked = g.blocked;
     }
     if (disc >= 0 && sphere >= 0)
       bodyError(sphere, "a Sphere free to move out of the xy plane (blockedDOFs='" + sphereBlocked +
@@ -116,113 +242,33 @@ int YadeStepper::sceneDimension(const bp::object& O) const {
   return flat && settings_.gravity.z() == 0.0 ? 2 : 3;
 }
 
-namespace {
-
-// A Wall body before its sense is resolved (sense 0: the side the grains are on).
-struct PendingWall {
-  int id;
-  int axis;
-  int sense;
-  bp::object state;
-  Vector3 pos;
-  Vector3 vel;
-  double friction;
-  bool forceControlled;
-  double force;  // along +axis
-  double mass;
-  double rollingResistance;
-};
-
-PendingWall readWall(const bp::object& b, const bp::object& forces, int id, double override) {
-  const bp::object shape = b.attr("shape");
-  const bp::object state = b.attr("state");
-  const int axis = bp::extract<int>(shape.attr("axis"));
-  // A wall free along its own axis (blockedDOFs without that letter) is a force-controlled platen, loaded by
-  // its O.forces force along the axis; otherwise it moves with its velocity.
-  const bool free = blockedOf(state).find("xyz"[axis]) == std::string::npos;
-  const Vector3 f = bp::extract<Vector3>(forces.attr("f")(id));
-  return {id, axis, bp::extract<int>(shape.attr("sense")), state, bp::extract<Vector3>(state.attr("pos")),
-          bp::extract<Vector3>(state.attr("vel")), frictionAngle(b, id), free, f[axis],
-          bp::extract<double>(state.attr("mass")), rollingResistance(b, id, override)};
-}
-
-// The wall's sense: its own, or for sense 0 the side the grains (positions along its axis) are on.
-int wallSense(const PendingWall& pw, const std::vector<double>& along, const char* grains) {
-  if (pw.sense != 0) return pw.sense;
-  int above = 0, below = 0;
-  for (double x : along) (x >= pw.pos[pw.axis] ? above : below)++;
-  if (above > 0 && below > 0)
-    bodyError(pw.id, std::string("a Wall with sense 0 and ") + grains + " on both sides: give it sense +1 or -1");
-  return below > 0 ? -1 : 1;
-}
-
-// Walks the bodies: calls sphere(body, id, shape, state) for Sphere bodies and collects the walls; anything
-// else is an error naming the body.
-template <class OnSphere>
-std::vector<PendingWall> readBodies(const bp::object& O, double rollingOverride, OnSphere sphere) {
-  if (bp::extract<bool>(O.attr("periodic")))
-    throw InputError("the scene is periodic (O.periodic = True): periodic cells are not supported yet");
-  const bp::object bodies = O.attr("bodies");
-  const bp::object forces = O.attr("forces");
-  const long nb = bp::len(bodies);
-  std::vector<PendingWall> walls;
-  for (long k = 0; k < nb; ++k) {
-    const bp::object b = bodies[k];
-    if (b.is_none()) continue;
-    const int id = bp::extract<int>(b.attr("id"));
-    if (bp::extract<bool>(b.attr("isClump")) || bp::extract<bool>(b.attr("isClumpMember")))
-      bodyError(id, "clumps are not supported yet");
-    const bp::object shape = b.attr("shape");
-    const std::string kind = className(shape);
-    if (kind == "Sphere")
-      sphere(b, id, shape, b.attr("state"), forces);
-    else if (kind == "Wall")
-      walls.push_back(readWall(b, forces, id, rollingOverride));
-    else
-      bodyError(id, "shape " + kind + " is not supported (gcd handles Sphere and Wall)");
-  }
-  return walls;
-}
-
-}  // namespace
-
-void YadeStepper::readDiscs(const bp::object& O) {
+void YadeStepper::readDiscs(const std::vector<GrainRecord>& grains, const std::vector<PendingWall>& walls) {
   scene_.discs.clear();
   scene_.walls.clear();
   grainBodies_.clear();
   wallBodies_.clear();
-  const std::vector<PendingWall> walls =
-      readBodies(O, rollingOverride_, [&](const bp::object& b, int id, const bp::object& shape, const bp::object& state,
-                        const bp::object& forces) {
-        const std::string blocked = blockedOf(state);
-        const auto has = [&](char c) { return blocked.find(c) != std::string::npos; };
-        Disc d;
-        d.id = id;
-        const Vector3 pos = bp::extract<Vector3>(state.attr("pos"));
-        const Vector3 vel = bp::extract<Vector3>(state.attr("vel"));
-        const Vector3 angVel = bp::extract<Vector3>(state.attr("angVel"));
-        const Vector3 inertia = bp::extract<Vector3>(state.attr("inertia"));
-        const Vector3 f = bp::extract<Vector3>(forces.attr("f")(id));
-        const Vector3 t = bp::extract<Vector3>(forces.attr("t")(id));
-        d.pos = Vec2(pos.x(), pos.y());
-        d.vel = Vec2(vel.x(), vel.y());
-        d.angVel = angVel.z();
-        d.radius = bp::extract<double>(shape.attr("radius"));
-        d.mass = bp::extract<double>(state.attr("mass"));
-        d.inertia = inertia.z();
-        d.force = Vec2(f.x(), f.y());
-        d.torque = t.z();
-        d.frictionAngle = frictionAngle(b, id);
-        d.rollingResistance = rollingResistance(b, id, rollingOverride_);
-        d.blocked = static_cast<std::uint8_t>((has('x') ? kDofX : 0) | (has('y') ? kDofY : 0) |
-                                              (has('Z') ? kDofRot : 0));
-        if (d.blocked == kDofAll && !(d.mass > 0)) {  // a kinematic body: its mass never enters the step
-          d.mass = 1.0;
-          d.inertia = 1.0;
-        }
-        scene_.discs.push_back(d);
-        grainBodies_.push_back({id, state, pos.z()});
-      });
+  for (const GrainRecord& g : grains) {
+    const auto has = [&](char c) { return g.blocked.find(c) != std::string::npos; };
+    Disc d;
+    d.id = g.id;
+    d.pos = Vec2(g.pos.x(), g.pos.y());
+    d.vel = Vec2(g.vel.x(), g.vel.y());
+    d.angVel = g.angVel.z();
+    d.radius = g.radius;
+    d.mass = g.mass;
+    d.inertia = g.inertia.z();
+    d.force = Vec2(g.force.x(), g.force.y());
+    d.torque = g.torque.z();
+    d.frictionAngle = g.friction;
+    d.rollingResistance = g.rolling;
+    d.blocked = static_cast<std::uint8_t>((has('x') ? kDofX : 0) | (has('y') ? kDofY : 0) | (has('Z') ? kDofRot : 0));
+    if (d.blocked == kDofAll && !(d.mass > 0)) {  // a kinematic body: its mass never enters the step
+      d.mass = 1.0;
+      d.inertia = 1.0;
+    }
+    scene_.discs.push_back(d);
+    grainBodies_.push_back({g.id, g.state, g.pos.z(), g.vel.z(), g.angVel, g.ori});
+  }
   for (const PendingWall& pw : walls) {
     if (pw.axis == 2) bodyError(pw.id, "a Wall with axis 2 (normal z) has no meaning for discs in the xy plane");
     std::vector<double> along;
@@ -240,48 +286,45 @@ void YadeStepper::readDiscs(const bp::object& O) {
     w.force = pw.force * sense;  // along the inward normal
     w.mass = pw.forceControlled ? std::max(pw.mass, 0.0) : 0.0;
     scene_.walls.push_back(w);
-    wallBodies_.push_back({pw.id, pw.state, pw.pos.z()});
+    wallBodies_.push_back({pw.id, pw.state, pw.pos.z(), pw.vel.z(), Vector3::Zero(), Quaternion::Identity()});
   }
 }
 
-void YadeStepper::readSpheres(const bp::object& O) {
+void YadeStepper::readSpheres(const std::vector<GrainRecord>& grains, const std::vector<PendingWall>& walls) {
   sphereScene_.spheres.clear();
   sphereScene_.walls.clear();
   grainBodies_.clear();
   wallBodies_.clear();
-  const std::vector<PendingWall> walls =
-      readBodies(O, rollingOverride_, [&](const bp::object& b, int id, const bp::object& shape, const bp::object& state,
-                        const bp::object& forces) {
-        const std::string blocked = blockedOf(state);
-        Sphere sp;
-        sp.id = id;
-        sp.pos = bp::extract<Vector3>(state.attr("pos"));
-        sp.ori = bp::extract<Quaternion>(state.attr("ori"));
-        sp.vel = bp::extract<Vector3>(state.attr("vel"));
-        sp.angVel = bp::extract<Vector3>(state.attr("angVel"));
-        sp.radius = bp::extract<double>(shape.attr("radius"));
-        sp.mass = bp::extract<double>(state.attr("mass"));
-        const Vector3 inertia = bp::extract<Vector3>(state.attr("inertia"));
-        sp.force = bp::extract<Vector3>(forces.attr("f")(id));
-        sp.torque = bp::extract<Vector3>(forces.attr("t")(id));
-        sp.frictionAngle = frictionAngle(b, id);
-        sp.rollingResistance = rollingResistance(b, id, rollingOverride_);
-        for (int k = 0; k < 6; ++k)
-          if (blocked.find("xyzXYZ"[k]) != std::string::npos) sp.blocked |= static_cast<std::uint8_t>(1 << k);
-        if (sp.blocked == kSphereDofAll) {  // a kinematic body: its mass and inertia never enter
-          if (!(sp.mass > 0)) sp.mass = 1.0;
-          sp.inertia = inertia.x() > 0 ? inertia.x() : 1.0;
-        } else {
-          if (!(std::abs(inertia.x() - inertia.y()) <= 1e-9 * std::abs(inertia.x()) &&
-                std::abs(inertia.x() - inertia.z()) <= 1e-9 * std::abs(inertia.x())))
-            bodyError(id, "state.inertia = (" + std::to_string(inertia.x()) + ", " + std::to_string(inertia.y()) +
-                              ", " + std::to_string(inertia.z()) +
-                              ") is not isotropic: gcd's spheres need three equal principal inertias");
-          sp.inertia = inertia.x();
-        }
-        sphereScene_.spheres.push_back(sp);
-        grainBodies_.push_back({id, state, 0.0});
-      });
+  for (const GrainRecord& g : grains) {
+    Sphere sp;
+    sp.id = g.id;
+    sp.pos = g.pos;
+    sp.ori = g.ori;
+    sp.vel = g.vel;
+    sp.angVel = g.angVel;
+    sp.radius = g.radius;
+    sp.mass = g.mass;
+    sp.force = g.force;
+    sp.torque = g.torque;
+    sp.frictionAngle = g.friction;
+    sp.rollingResistance = g.rolling;
+    for (int k = 0; k < 6; ++k)
+      if (g.blocked.find("xyzXYZ"[k]) != std::string::npos) sp.blocked |= static_cast<std::uint8_t>(1 << k);
+    const Vector3& inertia = g.inertia;
+    if (sp.blocked == kSphereDofAll) {  // a kinematic body: its mass and inertia never enter
+      if (!(sp.mass > 0)) sp.mass = 1.0;
+      sp.inertia = inertia.x() > 0 ? inertia.x() : 1.0;
+    } else {
+      if (!(std::abs(inertia.x() - inertia.y()) <= 1e-9 * std::abs(inertia.x()) &&
+            std::abs(inertia.x() - inertia.z()) <= 1e-9 * std::abs(inertia.x())))
+        bodyError(g.id, "state.inertia = (" + std::to_string(inertia.x()) + ", " + std::to_string(inertia.y()) +
+                            ", " + std::to_string(inertia.z()) +
+                            ") is not isotropic: gcd's spheres need three equal principal inertias");
+      sp.inertia = inertia.x();
+    }
+    sphereScene_.spheres.push_back(sp);
+    grainBodies_.push_back({g.id, g.state, g.pos.z(), g.vel.z(), g.angVel, g.ori});
+  }
   for (const PendingWall& pw : walls) {
     std::vector<double> along;
     for (const Sphere& sp : sphereScene_.spheres) along.push_back(sp.pos[pw.axis]);
@@ -298,30 +341,27 @@ void YadeStepper::readSpheres(const bp::object& O) {
     w.force = pw.force * sense;
     w.mass = pw.forceControlled ? std::max(pw.mass, 0.0) : 0.0;
     sphereScene_.walls.push_back(w);
-    wallBodies_.push_back({pw.id, pw.state, 0.0});
+    wallBodies_.push_back({pw.id, pw.state, pw.pos.z(), pw.vel.z(), Vector3::Zero(), Quaternion::Identity()});
   }
 }
 
 void YadeStepper::writeDiscs(double dt) {
   for (size_t i = 0; i < scene_.discs.size(); ++i) {
     const DiscState& o = last_.discs[i];
-    const bp::object& st = grainBodies_[i].state;
-    const Vector3 vel = bp::extract<Vector3>(st.attr("vel"));
-    const Vector3 angVel = bp::extract<Vector3>(st.attr("angVel"));
-    const Quaternion ori = bp::extract<Quaternion>(st.attr("ori"));
+    const BodyRef& ref = grainBodies_[i];
     const double dphi = o.angle - scene_.discs[i].angle;
-    bp::setattr(st, "pos", bp::object(Vector3(o.pos.x(), o.pos.y(), grainBodies_[i].z)));
-    bp::setattr(st, "vel", bp::object(Vector3(o.vel.x(), o.vel.y(), vel.z())));
-    bp::setattr(st, "angVel", bp::object(Vector3(angVel.x(), angVel.y(), o.angVel)));
-    bp::setattr(st, "ori", bp::object(Quaternion(Eigen::AngleAxisd(dphi, Vector3::UnitZ()) * ori).normalized()));
+    bp::setattr(ref.state, "pos", bp::object(Vector3(o.pos.x(), o.pos.y(), ref.z)));
+    bp::setattr(ref.state, "vel", bp::object(Vector3(o.vel.x(), o.vel.y(), ref.velZ)));
+    bp::setattr(ref.state, "angVel", bp::object(Vector3(ref.angVel.x(), ref.angVel.y(), o.angVel)));
+    bp::setattr(ref.state, "ori",
+                bp::object(Quaternion(Eigen::AngleAxisd(dphi, Vector3::UnitZ()) * ref.ori).normalized()));
   }
   for (size_t w = 0; w < wallBodies_.size(); ++w) {
-    const bp::object& st = wallBodies_[w].state;
-    const Vector3 vel = bp::extract<Vector3>(st.attr("vel"));
+    const BodyRef& ref = wallBodies_[w];
     const Vec2& p = last_.wallPoints[w];
     const Vec2& v = last_.wallVelocities[w];
-    bp::setattr(st, "pos", bp::object(Vector3(p.x(), p.y(), wallBodies_[w].z + dt * vel.z())));
-    if (scene_.walls[w].forceControlled) bp::setattr(st, "vel", bp::object(Vector3(v.x(), v.y(), vel.z())));
+    bp::setattr(ref.state, "pos", bp::object(Vector3(p.x(), p.y(), ref.z + dt * ref.velZ)));
+    if (scene_.walls[w].forceControlled) bp::setattr(ref.state, "vel", bp::object(Vector3(v.x(), v.y(), ref.velZ)));
   }
 }
 
@@ -343,8 +383,10 @@ void YadeStepper::writeSpheres() {
 
 bool YadeStepper::step(const bp::object& O) {
   const auto t0 = Clock::now();
-  const int dimension = sceneDimension(O);
-  dimension == 2 ? readDiscs(O) : readSpheres(O);
+  std::vector<GrainRecord> grains;
+  const std::vector<PendingWall> walls = readBodies(O, rollingOverride_, grains);
+  const int dimension = sceneDimension(grains);
+  dimension == 2 ? readDiscs(grains, walls) : readSpheres(grains, walls);
   const double dt = bp::extract<double>(O.attr("dt"));
   if (!(dt > 0) || !std::isfinite(dt)) throw InputError("O.dt = " + std::to_string(dt) + " is outside (0, inf)");
   settings_.dt = dt;

@@ -17,6 +17,7 @@
 #include "ContactDynamics.hpp"
 #include "SphereDynamics.hpp"
 
+#include <Eigen/Geometry>
 #include <boost/python.hpp>
 
 #include <memory>
@@ -24,6 +25,9 @@
 #include <vector>
 
 namespace gcd {
+
+struct GrainRecord;  // YadeStepper.cpp: one body as read
+struct PendingWall;
 
 class YadeStepper {
  public:
@@ -46,15 +50,19 @@ class YadeStepper {
   void setTangentialForces(const boost::python::list& forces);
 
  private:
+  /// A body to write back, with what the write keeps as it was read (2D: the out-of-plane components).
   struct BodyRef {
     int id;
     boost::python::object state;
-    double z;  // 2D: out-of-plane position kept as it was
+    double z;                ///< position out of the plane
+    double velZ;             ///< velocity out of the plane (walls: along z, moved by it)
+    Eigen::Vector3d angVel;  ///< angular velocity (2D keeps x and y)
+    Eigen::Quaterniond ori;  ///< orientation (2D: turned by the step's rotation)
   };
   /// The dimension of the scene (2 or 3), from the spheres' blockedDOFs and gravity (header).
-  int sceneDimension(const boost::python::object& O) const;
-  void readDiscs(const boost::python::object& O);
-  void readSpheres(const boost::python::object& O);
+  int sceneDimension(const std::vector<GrainRecord>& grains) const;
+  void readDiscs(const std::vector<GrainRecord>& grains, const std::vector<PendingWall>& walls);
+  void readSpheres(const std::vector<GrainRecord>& grains, const std::vector<PendingWall>& walls);
   void writeDiscs(double dt);
   void writeSpheres();
 

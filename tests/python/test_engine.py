@@ -109,6 +109,31 @@ def test_bad_scene_fails_with_a_clear_message_and_moves_nothing(O):
         O.step()
     assert snapshot(O) == before
     assert O.iter == 0
+    O.bodies.erase(free)
+    plain = O.bodies.append(utils.sphere((5, 5, 0), 0.5, material=O.materials.append(yade.wrapper.ElastMat())))
+    O.bodies[plain].state.blockedDOFs = "zXY"
+    before = snapshot(O)
+    with pytest.raises(RuntimeError, match="body %d: material ElastMat has no frictionAngle" % plain):
+        O.step()
+    assert snapshot(O) == before
+    assert O.iter == 0
+
+
+def test_each_contact_takes_the_friction_of_its_own_materials(O):
+    """Materials are read once per step each (shared by their bodies): three discs resting on a floor, two
+    sharing a material and one with its own, and the floor's; every contact's mu is from the smaller of its
+    two friction angles."""
+    rough, smooth, floorMat = material(O, friction=0.6), material(O, friction=0.2), material(O, friction=0.4)
+    ids = [disc(O, (x, 0.5), 0.5, m) for x, m in ((0.0, rough), (3.0, smooth), (6.0, rough))]
+    floor = O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=floorMat))
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0))]
+    O.dt = 0.01
+    O.step()
+    mu = {tuple(c["ids"]): c["mu"] for c in gcd.contacts()}
+    assert len(mu) == 3
+    for i, angle in zip(ids, (0.4, 0.2, 0.4)):  # the smaller friction angle of the pair
+        key = (i, floor) if (i, floor) in mu else (floor, i)
+        assert mu[key] == pytest.approx(math.tan(angle), rel=1e-12)
 
 
 def test_bad_settings_are_rejected_when_set():
