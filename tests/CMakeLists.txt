@@ -12,7 +12,6 @@ add_executable(gcd_core_tests
   pkg/contact/SphereContactsTest.cpp
   pkg/scene/ValidationTest.cpp
   pkg/solver/InteriorPointSolverTest.cpp
-  pkg/solver/KktDirectionTest.cpp
   pkg/solver/LinearSolverTest.cpp
   pkg/solver/OrthantTest.cpp
   pkg/solver/SecondOrderConeTest.cpp

@@ -107,21 +107,16 @@ void ConicKkt::solveReduced(const CompositeCone& cones, const Eigen::VectorXd& r
 // Newton direction (eqs. 49, 55-57) for the complementarity right-hand side d: with ds eliminated,
 //   H dy + A' dz = -r_d,   A dy - W^2 dz = -r_p + W (lambda \ d),   ds = -r_p - A dy,
 // refined against the unregularised W^2.
-void ConicKkt::direction(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
+void ConicKkt::direction(const CompositeCone& cones, const Eigen::VectorXd&, const Eigen::VectorXd& z,
                          const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
                          Eigen::VectorXd& dz) {
+  const ConicProblem& pb = *pb_;
   r1_ = -rd_;
   cones.rhsShift(z, d, shift_);
   r2_ = shift_ - rp_;
   solveReduced(cones, r1_, r2_, dy_, dz);
-  refine(cones, s, z, d, refinementTarget, ds, dz);
-}
-
-void ConicKkt::refine(const CompositeCone& cones, const Eigen::VectorXd&, const Eigen::VectorXd&,
-                      const Eigen::VectorXd&, double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) {
-  const ConicProblem& pb = *pb_;
   double previous = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < kRefinementSteps && refinementTarget < kNoRefinement; ++k) {
+  for (int k = 0; k < kRefinementSteps; ++k) {
     pb.hessianMultiply(dy_, hy_);
     e1_ = r1_ - hy_;
     pb.multiplyTransposeSubtract(dz, e1_);

@@ -40,8 +40,6 @@ class ConicKkt final : public KktSystem {
   void direction(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                  const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
                  Eigen::VectorXd& dz) override;
-  void refine(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z, const Eigen::VectorXd& d,
-              double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) override;
   void keepDirection() override { keepDy_ = dy_; }
   void restoreDirection() override { dy_ = keepDy_; }
   void step(double alpha) override { *y_ += alpha * dy_; }

@@ -242,13 +242,8 @@ double InteriorPointSolver::searchDirection(KktSystem& kkt, const Eigen::VectorX
     keepD_ = d_;
     kkt.keepDirection();
     cones_.gondzioCorrection(s, z, ds_, dz_, trial, 0.1 * sigmaMu, 10.0 * sigmaMu, d_);
-    // Judged on its first solve and refined only when it is kept: a rejected corrector costs one solve.
-    kkt.direction(cones_, s, z, d_, kNoRefinement, ds_, dz_);
-    double alphaNew = cones_.stepLength(s, ds_, z, dz_);
-    if (alphaNew >= 1.01 * alphaMax) {
-      kkt.refine(cones_, s, z, d_, refinementTarget, ds_, dz_);
-      alphaNew = cones_.stepLength(s, ds_, z, dz_);
-    }
+    kkt.direction(cones_, s, z, d_, refinementTarget, ds_, dz_);
+    const double alphaNew = cones_.stepLength(s, ds_, z, dz_);
     if (alphaNew >= 1.01 * alphaMax) {
       alphaMax = alphaNew;
     } else {

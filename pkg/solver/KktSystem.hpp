@@ -14,8 +14,6 @@
 
 #include <Eigen/Core>
 
-#include <limits>
-
 namespace gcd {
 
 /// Iterative refinement of a direction: at most this many corrections, usually 0-2; it stops early when a
@@ -23,8 +21,6 @@ namespace gcd {
 /// exhausted, as in a stalled solve).
 constexpr int kRefinementSteps = 6;
 constexpr double kRefinementStagnation = 0.9;
-/// A refinement target that asks for none: the first solve only.
-constexpr double kNoRefinement = std::numeric_limits<double>::infinity();
 /// Floor of the force reference of the relative residuals: a problem with no load at all is judged
 /// absolutely.
 constexpr double kLoadFloor = 1e-6;
@@ -75,12 +71,6 @@ class KktSystem {
   virtual void direction(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                          const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
                          Eigen::VectorXd& dz) = 0;
-  /// More iterative refinement of the direction just computed by direction() (with the same s, z, d, ds,
-  /// dz), down to `refinementTarget`: a direction first computed without refinement (kNoRefinement) and
-  /// then kept.
-  virtual void refine(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
-                      const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
-                      Eigen::VectorXd& dz) = 0;
   /// Keeps / restores the system's part of the current direction (around a Gondzio corrector).
   virtual void keepDirection() = 0;
   virtual void restoreDirection() = 0;

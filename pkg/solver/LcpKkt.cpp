@@ -237,7 +237,7 @@ ResidualNorms LcpKkt::residuals(const CompositeCone& cones, const Eigen::VectorX
   return r;
 }
 
-void LcpKkt::direction(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
+void LcpKkt::direction(const CompositeCone&, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                        const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) {
   const LcpProblem& pb = *pb_;
   mv_ = (z.cwiseProduct(rF_) - d).cwiseQuotient(s);
@@ -245,14 +245,8 @@ void LcpKkt::direction(const CompositeCone& cones, const Eigen::VectorXd& s, con
   r2_ = -rk_;
   pb.flowAdd(mv_, r2_);
   solveReduced(r1_, r2_, dy_, dsig_);
-  refine(cones, s, z, d, refinementTarget, ds, dz);
-}
-
-void LcpKkt::refine(const CompositeCone&, const Eigen::VectorXd& s, const Eigen::VectorXd& z, const Eigen::VectorXd& d,
-                    double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) {
-  const LcpProblem& pb = *pb_;
   double previous = std::numeric_limits<double>::infinity();
-  for (int it = 0; it < kRefinementSteps && refinementTarget < kNoRefinement; ++it) {
+  for (int it = 0; it < kRefinementSteps; ++it) {
     pb.hessianMultiply(dy_, hy_);
     e1_ = r1_ - hy_;
     pb.kinematicsTransposeSubtract(dsig_, e1_);

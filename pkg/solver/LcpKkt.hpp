@@ -44,8 +44,6 @@ class LcpKkt final : public KktSystem {
   void direction(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                  const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
                  Eigen::VectorXd& dz) override;
-  void refine(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z, const Eigen::VectorXd& d,
-              double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) override;
   void keepDirection() override;
   void restoreDirection() override;
   void step(double alpha) override;

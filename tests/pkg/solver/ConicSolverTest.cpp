@@ -244,5 +244,22 @@ TEST(ConicSolver, InfeasibleAndUnboundedSocpsAreReported) {
   }
 }
 
+// A solve counts its substitutions and their time; a settled packing's needs few per factorisation (the
+// predictor, the corrector, up to two centrality correctors, and refinement near the end).
+TEST(ConicSolver, CountsItsSubstitutions) {
+  const Scene scene = randomPacking(300, 11, 0.0);
+  ConicProblem conic;
+  LcpProblem lcp;
+  assembleProgram(scene, packingStep(), conic, lcp);
+  InteriorPointSolver solver{SolverSettings()};
+  ConicSolution sol;
+  const SolveInfo info = solver.solve(conic, sol);
+  ASSERT_EQ(info.status, SolverStatus::Solved);
+  EXPECT_GT(info.substitutionSeconds, 0.0);
+  EXPECT_LT(info.substitutionSeconds, info.solveSeconds);
+  EXPECT_GE(info.solves, 2 * info.iterations);
+  EXPECT_LE(info.solves, 6 * info.factorizations);
+}
+
 }  // namespace
 }  // namespace gcd::test
