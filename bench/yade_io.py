@@ -9,7 +9,8 @@ The column is deposited (no settling steps: the bodies are what is measured) and
 engine at the defaults (associated rule). Prints one JSON line per size with the means over the steps of
 read_seconds, write_seconds (engine.info()), step_seconds (the core step: contacts, assembly, solve),
 io_fraction = (read + write) / (read + step + write), and with --mirror the seconds of mirrorInteractions
-(the active contacts as YADE interactions) per step. Not a test: its figures go into issue notes.
+(the active contacts as YADE interactions) per step; the *_min fields are the least over the steps (the
+figure to compare on a shared machine). Not a test: its figures go into issue notes.
 """
 import argparse
 import json
@@ -50,9 +51,11 @@ def measure(particles, steps, mirror):
     line = {"particles": particles, "steps": steps, "iterations": mean(iterations),
             "read_seconds": mean(read), "write_seconds": mean(write), "step_seconds": mean(step),
             "io_fraction": (mean(read) + mean(write)) / (mean(read) + mean(write) + mean(step)),
-            "read_us_per_body": 1e6 * mean(read) / particles, "write_us_per_body": 1e6 * mean(write) / particles}
+            "read_us_per_body": 1e6 * mean(read) / particles, "write_us_per_body": 1e6 * mean(write) / particles,
+            "read_seconds_min": min(read), "write_seconds_min": min(write)}
     if mirror:
         line["mirror_seconds"] = mean(outside)  # O.step() beyond the engine's own step: the mirroring
+        line["mirror_seconds_min"] = min(outside)
     return line
 
 

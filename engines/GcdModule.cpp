@@ -51,6 +51,7 @@ BOOST_PYTHON_MODULE(_gcd) {
       .def("step", &gcd::YadeStepper::step)
       .def("info", &gcd::YadeStepper::info)
       .def("contacts", &gcd::YadeStepper::contacts)
+      .def("mirror", &gcd::YadeStepper::mirror)
       .def("tangentialForces", &gcd::YadeStepper::tangentialForces)
       .def("setTangentialForces", &gcd::YadeStepper::setTangentialForces);
   bp::def("defaults", &gcd::defaultEngineSettings,

@@ -548,4 +548,28 @@ bp::list YadeStepper::contacts() const {
   return out;
 }
 
+// The active contacts of the last step as YADE interactions with their forces (mirrorInteractions):
+// normalForce and shearForce are the force on the second body (YADE's convention), id1 the first grain or,
+// for a wall contact, the wall (the force on the grain is then p n - q).
+void YadeStepper::mirror(const bp::object& O) const {
+  if (!hasResult_) return;
+  O.attr("interactions").attr("clear")();
+  const bp::object create = bp::import("yade.utils").attr("createInteraction");
+  const auto put = [&](const auto& c, const Vector3& normal, const Vector3& q) {
+    if (c.state == ContactState::Open) return;
+    const bp::object i = c.wall ? create(c.b, c.a) : create(c.a, c.b);
+    const bp::object phys = i.attr("phys");
+    bp::setattr(phys, "normalForce", bp::object(Vector3(c.p * normal)));
+    bp::setattr(phys, "shearForce", bp::object(Vector3((c.wall ? -1.0 : 1.0) * q)));
+  };
+  if (dimension_ == 2) {
+    for (const ContactResult& c : last_.contacts) {
+      const Vector3 n(c.normal.x(), c.normal.y(), 0.0);
+      put(c, n, Vector3(-c.q * n.y(), c.q * n.x(), 0.0));
+    }
+  } else {
+    for (const SphereContactResult& c : last3_.contacts) put(c, Vector3(c.normal), Vector3(c.q));
+  }
+}
+
 }  // namespace gcd

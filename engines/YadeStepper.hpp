@@ -44,6 +44,9 @@ class YadeStepper {
   /// Contacts of the last step: list of dicts (ids, wall, normal, gap, mu, p, q, closing, slip, state); in 3D
   /// normal, q and slip are 3-vectors.
   boost::python::list contacts() const;
+  /// Replaces O.interactions by the last step's active contacts and their forces (mirrorInteractions; YADE's
+  /// interaction dispatchers must be in O.engines, as gcd.mirrorLoop() puts them).
+  void mirror(const boost::python::object& O) const;
   /// The tangential spring's memory (Scene::tangentialForces) as a list of (a, b, wall, q), and its
   /// replacement: a new session of the same engine that follows on from this one keeps its springs.
   boost::python::list tangentialForces() const;

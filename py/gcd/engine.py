@@ -96,8 +96,8 @@ def _run(label, key):
             "(tolerance %g); no body was moved. gcd.info(%r) has the diagnostics."
             % (O.iter, d["status"], d["iterations"], d["residual"], json.loads(key)["tolerance"], label), d)
     s.lastIter = O.iter
-    if s.mirror:
-        _mirror(O, s.stepper.contacts())
+    if s.mirror:  # the active contacts as YADE interactions (YadeStepper::mirror)
+        s.stepper.mirror(O)
 
 
 def mirrorLoop():
@@ -107,28 +107,6 @@ def mirrorLoop():
     return wrapper.InteractionLoop([wrapper.Ig2_Sphere_Sphere_ScGeom(), wrapper.Ig2_Wall_Sphere_ScGeom()],
                                    [wrapper.Ip2_FrictMat_FrictMat_FrictPhys()],
                                    [wrapper.Law2_ScGeom_FrictPhys_CundallStrack()], dead=True)
-
-
-def _mirror(O, cs):
-    """Replaces O.interactions by the active contacts of the step, with their forces: normalForce and
-    shearForce are the force on the second body (YADE's convention), id1 the first grain (or the wall). 2D
-    contacts carry the tangential force as a scalar along t = (-n_y, n_x), 3D ones as a vector."""
-    O.interactions.clear()
-    for c in cs:
-        if c["state"] == "open":
-            continue
-        a, b = c["ids"]
-        n = tuple(c["normal"]) + (0.0,) * (3 - len(c["normal"]))
-        p = c["p"]
-        q = c["q"] if len(c["normal"]) == 3 else (-c["q"] * n[1], c["q"] * n[0], 0.0)
-        if c["wall"]:  # force on the grain: p n - q
-            i = yade.utils.createInteraction(b, a)
-            sign = -1.0
-        else:  # force on grain b: p n + q
-            i = yade.utils.createInteraction(a, b)
-            sign = 1.0
-        i.phys.normalForce = (p * n[0], p * n[1], p * n[2])
-        i.phys.shearForce = (sign * q[0], sign * q[1], sign * q[2])
 
 
 def wallForces(label=_LABEL):
