@@ -145,7 +145,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"rolling_resistance\": %g, "
       "\"flow_rule_residual\": %.3e, \"linear_solves\": %d, \"substitution_seconds\": %.6f, "
       "\"iterations\": %d, \"peak_rss_mb\": %.1f, \"kkt_equilibrium\": %.3e, \"kkt_cone\": %.3e, "
-      "\"kkt_penetration\": %.3e, \"kkt_complementarity\": %.3e}\n",
+      "\"kkt_penetration\": %.3e, \"kkt_complementarity\": %.3e, \"substeps\": %d, \"added_contacts\": %d}\n",
       n, opt.dimension, r.activeContacts, r.potentialContacts, r.solve.iterations, r.stepSeconds,
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
@@ -153,7 +153,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", orderingName(opt.ordering),
       porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
       r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), kkt.equilibrium, kkt.cone,
-      kkt.penetration, kkt.complementarity);
+      kkt.penetration, kkt.complementarity, r.substeps, r.addedContacts);
   std::fflush(stdout);
 }
 

@@ -132,10 +132,10 @@ SolveInfo InteriorPointSolver::run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::Ve
     // residuals.
     if (!cones_.updateScaling(s, z, settings_.dualRegularization) || !factor(kkt, &s, &z, info))
       return finish(kkt, s, z, SolverStatus::NumericalError, progress, info);
-    // An inexact Newton direction: its error a hundredth of the residual it is to reduce (and a tenth of the
-    // tolerance near the end) does not slow the iteration, and spares most refinement solves while the
-    // residual is large.
-    const double refinementTarget = std::max(0.1 * settings_.tolerance, 0.01 * info.residual);
+    // An inexact Newton direction: its error a thousandth of the residual it is to reduce (and a tenth of the
+    // tolerance near the end) does not slow the iteration and spares refinement solves while the residual is
+    // large. (A hundredth spared more but cost iterations on the largest packings: 29 -> 38 at 100,000 discs.)
+    const double refinementTarget = std::max(0.1 * settings_.tolerance, 1e-3 * info.residual);
     const double alpha = std::min(1.0, settings_.stepFraction * searchDirection(kkt, s, z, mu, refinementTarget));
     info.stepLengths.push_back(alpha);
     // No progress for three iterations: the directions are no longer accurate enough to move.
