@@ -10,6 +10,8 @@
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
 //            --dilation NU (non-associated sliding: the LCP with KLU), --tangential-compliance EPS,
 //            --rolling-resistance ETA (2D: every disc and wall, docs/formulation.md "Rolling resistance"),
+//            --dt SECONDS (instead of 0.04 sqrt(h/g), which grows with the box: the same dt at every size
+//            separates the effect of size from that of a longer step),
 //            --export DIR (writes the program of every solve to DIR/bench-N.json, -stepK with --steps, docs/problem-format.md)
 #include "ContactDynamics.hpp"
 #include "SphereDynamics.hpp"
@@ -39,6 +41,7 @@ struct Options {
   double dilation = -1.0;
   double tangentialCompliance = gcd::StepSettings{}.tangentialCompliance;
   double rollingResistance = 0.0;
+  double dt = 0.0;  ///< seconds; 0: 0.04 sqrt(h/g)
   std::string exportDirectory;
 };
 
@@ -84,11 +87,17 @@ Options parse(int argc, char** argv) {
         std::fprintf(stderr, "gcd-bench: --ordering must be auto, amd, metis or nesdis\n");
         std::exit(2);
       }
+    } else if (arg == "--dt") {
+      o.dt = std::atof(value().c_str());
+      if (!(o.dt > 0)) {
+        std::fprintf(stderr, "gcd-bench: --dt must be > 0 (seconds)\n");
+        std::exit(2);
+      }
     } else if (arg == "--export") {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis]\n");
       std::exit(2);
     }
   }
@@ -161,7 +170,7 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   const double g = 9.81;
   gcd::StepSettings settings;
   settings.gravity = g * down;
-  settings.dt = 0.04 * std::sqrt(h / g);
+  settings.dt = opt.dt > 0 ? opt.dt : 0.04 * std::sqrt(h / g);
   settings.theta = 1.0;
   settings.contacts.triangulation = opt.triangulation;
   settings.dilation = opt.dilation;
