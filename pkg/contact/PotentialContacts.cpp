@@ -63,38 +63,33 @@ void findPotentialContactsBruteForce(const Scene& scene, const ReachInput& reach
 
 struct PotentialContactFinder::Impl {
   PairSearchWork work;
+  Adjacency adjacency;               // the triangulation's edges
   std::vector<CandidatePair> pairs;  // pairs within the criterion
 
   template <class SearchRadius, class Tri, class MakePoint>
   bool run(const Scene& scene, const ReachInput& reach, MakePoint makePoint, SearchRadius searchRadius,
            std::vector<PotentialContact>& out, long& nonEdge) {
     const int n = static_cast<int>(scene.discs.size());
-    using Vertex = typename Tri::Vertex_handle;
     std::vector<std::pair<typename Tri::Point, int>> points;
     points.reserve(n);
     for (int i = 0; i < n; ++i) points.emplace_back(makePoint(scene.discs[i]), i);
     Tri tri;
     tri.insert(points.begin(), points.end());
     if (tri.dimension() < 2) return false;
-    std::vector<Vertex> handle(n);
     std::vector<char> present(n, 0);
-    for (auto v = tri.finite_vertices_begin(); v != tri.finite_vertices_end(); ++v) {
-      handle[v->info()] = v;
-      present[v->info()] = 1;
-    }
+    for (auto v = tri.finite_vertices_begin(); v != tri.finite_vertices_end(); ++v) present[v->info()] = 1;
     // A hidden (regular) or duplicate point has no vertex: only with overlaps far beyond what validation
     // allows. Fall back to brute force then.
     if (std::find(present.begin(), present.end(), 0) != present.end()) return false;
+    adjacency.build(n, [&](auto&& f) {
+      for (auto e = tri.finite_edges_begin(); e != tri.finite_edges_end(); ++e)
+        f(e->first->vertex(Tri::cw(e->second))->info(), e->first->vertex(Tri::ccw(e->second))->info());
+    });
 
     const double rMean = meanRadius(scene);
     double rMax = 0.0;
     for (const Disc& d : scene.discs) rMax = std::max(rMax, d.radius);
-    const auto neighbours = [&](int k, auto&& f) {
-      auto circ = tri.incident_vertices(handle[k]), done = circ;
-      do {
-        if (!tri.is_infinite(circ)) f(circ->info());
-      } while (++circ != done);
-    };
+    const auto neighbours = [&](int k, auto&& f) { adjacency.forEach(k, f); };
     searchPairs(
         n, rMax, reach.reachFactor + reach.absoluteReach, reach.minGap * rMean,
         [&](int k) -> const Vec2& { return scene.discs[k].pos; }, [&](int k) { return scene.discs[k].radius; },

@@ -62,9 +62,7 @@ void findSphereContactsBruteForce(const SphereScene& scene, const SphereReach& r
 struct SphereContactFinder::Impl {
   PairSearchWork work;
   std::vector<CandidatePair> pairs;
-  std::vector<int> adjacencyStart;  // (spheres + 1) the triangulation's edges as adjacency lists
-  std::vector<int> adjacency;
-  std::vector<int> fill;
+  Adjacency adjacency;  // the triangulation's edges
 
   // The triangulation of the centres (kind Tri), its edges as adjacency lists, and the search. False when
   // the triangulation is degenerate (collinear centres) or hides a sphere (a regular triangulation does
@@ -79,25 +77,14 @@ struct SphereContactFinder::Impl {
     Tri tri;
     tri.insert(points.begin(), points.end());
     if (tri.dimension() < 2 || static_cast<int>(tri.number_of_vertices()) != n) return false;
-    adjacencyStart.assign(static_cast<size_t>(n) + 1, 0);
-    for (auto e = tri.finite_edges_begin(); e != tri.finite_edges_end(); ++e) {
-      ++adjacencyStart[e->first->vertex(e->second)->info() + 1];
-      ++adjacencyStart[e->first->vertex(e->third)->info() + 1];
-    }
-    for (int k = 0; k < n; ++k) adjacencyStart[k + 1] += adjacencyStart[k];
-    adjacency.resize(adjacencyStart[n]);
-    fill.assign(adjacencyStart.begin(), adjacencyStart.end() - 1);
-    for (auto e = tri.finite_edges_begin(); e != tri.finite_edges_end(); ++e) {
-      const int a = e->first->vertex(e->second)->info(), b = e->first->vertex(e->third)->info();
-      adjacency[fill[a]++] = b;
-      adjacency[fill[b]++] = a;
-    }
+    adjacency.build(n, [&](auto&& f) {
+      for (auto e = tri.finite_edges_begin(); e != tri.finite_edges_end(); ++e)
+        f(e->first->vertex(e->second)->info(), e->first->vertex(e->third)->info());
+    });
     const double rMean = meanRadius(scene);
     double rMax = 0.0;
     for (const Sphere& s : scene.spheres) rMax = std::max(rMax, s.radius);
-    const auto neighbours = [&](int k, auto&& f) {
-      for (int e = adjacencyStart[k]; e < adjacencyStart[k + 1]; ++e) f(adjacency[e]);
-    };
+    const auto neighbours = [&](int k, auto&& f) { adjacency.forEach(k, f); };
     searchPairs(
         n, rMax, reach.reachFactor + reach.absoluteReach, reach.minGap * rMean,
         [&](int k) -> const Vec3& { return scene.spheres[k].pos; }, [&](int k) { return scene.spheres[k].radius; },

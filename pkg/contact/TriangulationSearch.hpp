@@ -25,6 +25,34 @@ inline double regularSearchRadius(double ri, double rMax, double c) { return ri 
 /// The same for a Delaunay triangulation: Voronoi cells of centres within 1.5 (r_i + r_max + C).
 inline double delaunaySearchRadius(double ri, double rMax, double c) { return 1.5 * (ri + rMax + c); }
 
+/// The triangulation's finite edges as adjacency lists (both directions, compressed rows): the search walks
+/// plain arrays instead of the triangulation's circulators (about 3x faster for the 2D search).
+struct Adjacency {
+  std::vector<int> start;  ///< (sites + 1)
+  std::vector<int> list;
+  std::vector<int> fill;   ///< workspace
+  /// edges(f) calls f(a, b) once for every finite edge between sites a and b.
+  template <class Edges>
+  void build(int n, Edges&& edges) {
+    start.assign(static_cast<size_t>(n) + 1, 0);
+    edges([&](int a, int b) {
+      ++start[a + 1];
+      ++start[b + 1];
+    });
+    for (int k = 0; k < n; ++k) start[k + 1] += start[k];
+    list.resize(static_cast<size_t>(start[n]));
+    fill.assign(start.begin(), start.end() - 1);
+    edges([&](int a, int b) {
+      list[fill[a]++] = b;
+      list[fill[b]++] = a;
+    });
+  }
+  template <class F>
+  void forEach(int k, F&& f) const {
+    for (int e = start[k]; e < start[k + 1]; ++e) f(list[e]);
+  }
+};
+
 /// Workspace of searchPairs, reused between calls.
 struct PairSearchWork {
   std::vector<int> stamp;    ///< (sites) last source that reached each site, + 1
