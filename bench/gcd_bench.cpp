@@ -1,6 +1,8 @@
 // gcd-bench: one dynamic step of a settled polydisperse packing (d_max/d_min = 2.3) in a box under gravity,
 // dt = 0.04 sqrt(h/g). Prints one JSON line per size, with the step's optimality conditions checked from the
-// reported forces (kkt_*) and the process's peak resident memory. Not a test: its figures go into issue notes.
+// reported forces (kkt_*: StepCheck.hpp; for --dilation, penetration and complementarity are FlowRuleCheck's
+// ν-rule penetration and flow-rule residual; null for a step taken in substeps) and the process's peak
+// resident memory (of the whole run so far: later sizes include earlier ones). Not a test: its figures go into issue notes.
 //
 //   gcd-bench                 1,500 and 26,000 discs
 //   gcd-bench --particles N   one size
@@ -24,6 +26,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -127,10 +130,23 @@ struct Check {
   double equilibrium, cone, penetration, complementarity;
 };
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 template <class Report, class Result>
 Check check(const Report& k, const Result& r, bool associated) {
+  // A step taken in substeps is not one step of dt from the scene it started from: nothing to check (NaN,
+  // printed as null); nor is an unsolved one.
+  if (r.substeps > 1 || !r.solved()) return {kNaN, kNaN, kNaN, kNaN};
   if (associated) return {k.equilibrium, k.cone, k.penetration, k.complementarity};
   return {k.equilibrium, k.cone, r.penetration, r.flowRuleResidual};
+}
+
+// %.3e of a value, or null for NaN (JSON has no NaN).
+std::string jsonNumber(double v) {
+  if (std::isnan(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3e", v);
+  return buf;
 }
 
 double peakRssMb() {
@@ -153,16 +169,17 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       "\"triangulation\": \"%s\", \"ordering\": \"%s\", \"porosity\": %.4f, \"packing_seconds\": %.3f, "
       "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"rolling_resistance\": %g, "
       "\"flow_rule_residual\": %.3e, \"linear_solves\": %d, \"substitution_seconds\": %.6f, "
-      "\"iterations\": %d, \"peak_rss_mb\": %.1f, \"kkt_equilibrium\": %.3e, \"kkt_cone\": %.3e, "
-      "\"kkt_penetration\": %.3e, \"kkt_complementarity\": %.3e, \"substeps\": %d, \"added_contacts\": %d}\n",
+      "\"iterations\": %d, \"peak_rss_mb\": %.1f, \"kkt_equilibrium\": %s, \"kkt_cone\": %s, "
+      "\"kkt_penetration\": %s, \"kkt_complementarity\": %s, \"substeps\": %d, \"added_contacts\": %d}\n",
       n, opt.dimension, r.activeContacts, r.potentialContacts, r.solve.iterations, r.stepSeconds,
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
       perFactor > 0 ? r.stepSeconds / perFactor : 0.0, r.solve.residual, r.nonEdgePairs,
       opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", orderingName(opt.ordering),
       porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
-      r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), kkt.equilibrium, kkt.cone,
-      kkt.penetration, kkt.complementarity, r.substeps, r.addedContacts);
+      r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), jsonNumber(kkt.equilibrium).c_str(),
+      jsonNumber(kkt.cone).c_str(), jsonNumber(kkt.penetration).c_str(), jsonNumber(kkt.complementarity).c_str(),
+      r.substeps, r.addedContacts);
   std::fflush(stdout);
 }
 

@@ -19,6 +19,7 @@ python3-cvxopt.
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -66,7 +67,7 @@ def cvxoptSolve(pb):
     where = numpy.empty(len(order), dtype=int)
     where[order] = numpy.arange(len(order))
     n, m = pb["n"], pb["A"]["m"]
-    H = pb["H"]
+    H = pb.get("H", {"rows": [], "cols": [], "vals": []})
     rows, cols, vals = list(H["rows"]), list(H["cols"]), list(H["vals"])
     # The file holds H's upper triangle; CVXOPT reads the lower triangle of P.
     P = spmatrix(vals, [max(r, c) for r, c in zip(rows, cols)], [min(r, c) for r, c in zip(rows, cols)], (n, n))
@@ -112,11 +113,8 @@ def main(argv):
                 "objective_tight_rel_diff": abs(t["objective"] - c["objective"]) / max(1.0, abs(c["objective"])),
                 "max_unknown_diff_tight": float(numpy.abs(t["y"] - c["y"]).max())}
         print(json.dumps(line), flush=True)
-        if not args.keep:
-            for f in (path, solution):
-                os.remove(f)
     if not args.keep:
-        os.rmdir(directory)
+        shutil.rmtree(directory)
     return 0
 
 

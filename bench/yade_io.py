@@ -9,14 +9,13 @@ The column is deposited (no settling steps: the bodies are what is measured) and
 engine at the defaults (associated rule). Prints one JSON line per size with the means over the steps of
 read_seconds, write_seconds (engine.info()), step_seconds (the core step: contacts, assembly, solve),
 io_fraction = (read + write) / (read + step + write), and with --mirror the seconds of mirrorInteractions
-(the active contacts as YADE interactions) per step; the *_min fields are the least over the steps (the
+(the active contacts as YADE interactions, engine.info()'s mirrorSeconds) per step; the *_min fields are the least over the steps (the
 figure to compare on a shared machine). Not a test: its figures go into issue notes.
 """
 import argparse
 import json
 import math
 import sys
-import time
 
 import yade
 import yade.wrapper
@@ -33,17 +32,15 @@ def measure(particles, steps, mirror):
     O.engines = [engine, gcd.mirrorLoop()] if mirror else [engine]
     h0 = column.height(O)
     O.dt = 4.0 * math.sqrt(h0 / 9.81) / 100
-    read, write, step, outside, iterations = [], [], [], [], []
+    read, write, step, mirrored, iterations = [], [], [], [], []
     for _ in range(steps):
-        t0 = time.perf_counter()
         O.step()
-        total = time.perf_counter() - t0
         d = engine.info()
         read.append(d["readSeconds"])
         write.append(d["writeSeconds"])
         step.append(d["stepSeconds"])
         iterations.append(d["iterations"])
-        outside.append(total - d["readSeconds"] - d["writeSeconds"] - d["stepSeconds"])
+        mirrored.append(d["mirrorSeconds"])
 
     def mean(v):
         return sum(v) / len(v)
@@ -54,8 +51,8 @@ def measure(particles, steps, mirror):
             "read_us_per_body": 1e6 * mean(read) / particles, "write_us_per_body": 1e6 * mean(write) / particles,
             "read_seconds_min": min(read), "write_seconds_min": min(write)}
     if mirror:
-        line["mirror_seconds"] = mean(outside)  # O.step() beyond the engine's own step: the mirroring
-        line["mirror_seconds_min"] = min(outside)
+        line["mirror_seconds"] = mean(mirrored)
+        line["mirror_seconds_min"] = min(mirrored)
     return line
 
 

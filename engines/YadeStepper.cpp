@@ -105,22 +105,34 @@ struct PendingWall {
 namespace {
 
 // Friction angle and rolling resistance of each material, read once per material and pass: bodies share
-// materials. The cache holds the material objects, so that their addresses stay theirs while it lives.
+// materials. A material of O.materials is known by its id (after O.load every access to b.mat makes a new
+// Python object); one outside O.materials (id < 0) by its object, which the cache holds so that its address
+// stays its own while the cache lives.
 class MaterialCache {
  public:
   explicit MaterialCache(double rollingOverride) : override_(rollingOverride) {}
   std::pair<double, double> of(const bp::object& body, int id) {
     bp::object mat = body.attr("mat");
-    const auto it = entries_.find(mat.ptr());
-    if (it != entries_.end()) return it->second.second;
-    const std::pair<double, double> values{frictionAngle(body, id), rollingResistance(body, id, override_)};
-    entries_.emplace(mat.ptr(), std::make_pair(mat, values));
+    const int matId = bp::extract<int>(mat.attr("id"));
+    if (matId >= 0) {
+      if (static_cast<size_t>(matId) >= byId_.size()) byId_.resize(static_cast<size_t>(matId) + 1);
+      if (!byId_[matId].first) byId_[matId] = {true, read(body, id)};
+      return byId_[matId].second;
+    }
+    const auto it = byObject_.find(mat.ptr());
+    if (it != byObject_.end()) return it->second.second;
+    const std::pair<double, double> values = read(body, id);
+    byObject_.emplace(mat.ptr(), std::make_pair(mat, values));
     return values;
   }
 
  private:
+  std::pair<double, double> read(const bp::object& body, int id) const {
+    return {frictionAngle(body, id), rollingResistance(body, id, override_)};
+  }
   double override_;
-  std::unordered_map<PyObject*, std::pair<bp::object, std::pair<double, double>>> entries_;
+  std::vector<std::pair<bool, std::pair<double, double>>> byId_;
+  std::unordered_map<PyObject*, std::pair<bp::object, std::pair<double, double>>> byObject_;
 };
 
 PendingWall readWall(const bp::object& b, const bp::object& state, const bp::object& forceOf, int id,
@@ -242,7 +254,27 @@ int YadeStepper::sceneDimension(const std::vector<GrainRecord>& grains) const {
   return flat && settings_.gravity.z() == 0.0 ? 2 : 3;
 }
 
+namespace {
+
+// The walls' senses (checked before anything is replaced: a scene that throws leaves the last step's state).
+std::vector<int> wallSenses(const std::vector<GrainRecord>& grains, const std::vector<PendingWall>& walls,
+                            const char* what) {
+  std::vector<int> senses;
+  std::vector<double> along;
+  for (const PendingWall& pw : walls) {
+    along.clear();
+    for (const GrainRecord& g : grains) along.push_back(g.pos[pw.axis]);
+    senses.push_back(wallSense(pw, along, what));
+  }
+  return senses;
+}
+
+}  // namespace
+
 void YadeStepper::readDiscs(const std::vector<GrainRecord>& grains, const std::vector<PendingWall>& walls) {
+  for (const PendingWall& pw : walls)
+    if (pw.axis == 2) bodyError(pw.id, "a Wall with axis 2 (normal z) has no meaning for discs in the xy plane");
+  const std::vector<int> senses = wallSenses(grains, walls, "discs");
   scene_.discs.clear();
   scene_.walls.clear();
   grainBodies_.clear();
@@ -269,11 +301,9 @@ void YadeStepper::readDiscs(const std::vector<GrainRecord>& grains, const std::v
     scene_.discs.push_back(d);
     grainBodies_.push_back({g.id, g.state, g.pos.z(), g.vel.z(), g.angVel, g.ori});
   }
-  for (const PendingWall& pw : walls) {
-    if (pw.axis == 2) bodyError(pw.id, "a Wall with axis 2 (normal z) has no meaning for discs in the xy plane");
-    std::vector<double> along;
-    for (const Disc& d : scene_.discs) along.push_back(d.pos[pw.axis]);
-    const int sense = wallSense(pw, along, "discs");
+  for (size_t k = 0; k < walls.size(); ++k) {
+    const PendingWall& pw = walls[k];
+    const int sense = senses[k];
     Wall w;
     w.id = pw.id;
     w.point = Vec2(pw.pos.x(), pw.pos.y());
@@ -291,6 +321,15 @@ void YadeStepper::readDiscs(const std::vector<GrainRecord>& grains, const std::v
 }
 
 void YadeStepper::readSpheres(const std::vector<GrainRecord>& grains, const std::vector<PendingWall>& walls) {
+  for (const GrainRecord& g : grains) {
+    const Vector3& inertia = g.inertia;
+    if (!holds(g.blocked, "xyzXYZ") && !(std::abs(inertia.x() - inertia.y()) <= 1e-9 * std::abs(inertia.x()) &&
+                                         std::abs(inertia.x() - inertia.z()) <= 1e-9 * std::abs(inertia.x())))
+      bodyError(g.id, "state.inertia = (" + std::to_string(inertia.x()) + ", " + std::to_string(inertia.y()) + ", " +
+                          std::to_string(inertia.z()) +
+                          ") is not isotropic: gcd's spheres need three equal principal inertias");
+  }
+  const std::vector<int> senses = wallSenses(grains, walls, "spheres");
   sphereScene_.spheres.clear();
   sphereScene_.walls.clear();
   grainBodies_.clear();
@@ -315,20 +354,14 @@ void YadeStepper::readSpheres(const std::vector<GrainRecord>& grains, const std:
       if (!(sp.mass > 0)) sp.mass = 1.0;
       sp.inertia = inertia.x() > 0 ? inertia.x() : 1.0;
     } else {
-      if (!(std::abs(inertia.x() - inertia.y()) <= 1e-9 * std::abs(inertia.x()) &&
-            std::abs(inertia.x() - inertia.z()) <= 1e-9 * std::abs(inertia.x())))
-        bodyError(g.id, "state.inertia = (" + std::to_string(inertia.x()) + ", " + std::to_string(inertia.y()) +
-                            ", " + std::to_string(inertia.z()) +
-                            ") is not isotropic: gcd's spheres need three equal principal inertias");
-      sp.inertia = inertia.x();
+      sp.inertia = inertia.x();  // isotropic (checked above)
     }
     sphereScene_.spheres.push_back(sp);
     grainBodies_.push_back({g.id, g.state, g.pos.z(), g.vel.z(), g.angVel, g.ori});
   }
-  for (const PendingWall& pw : walls) {
-    std::vector<double> along;
-    for (const Sphere& sp : sphereScene_.spheres) along.push_back(sp.pos[pw.axis]);
-    const int sense = wallSense(pw, along, "spheres");
+  for (size_t k = 0; k < walls.size(); ++k) {
+    const PendingWall& pw = walls[k];
+    const int sense = senses[k];
     Plane w;
     w.id = pw.id;
     w.point = pw.pos;
@@ -383,12 +416,12 @@ void YadeStepper::writeSpheres() {
 
 bool YadeStepper::step(const bp::object& O) {
   const auto t0 = Clock::now();
+  const double dt = bp::extract<double>(O.attr("dt"));
+  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("O.dt = " + std::to_string(dt) + " is outside (0, inf)");
   std::vector<GrainRecord> grains;
   const std::vector<PendingWall> walls = readBodies(O, rollingOverride_, grains);
   const int dimension = sceneDimension(grains);
   dimension == 2 ? readDiscs(grains, walls) : readSpheres(grains, walls);
-  const double dt = bp::extract<double>(O.attr("dt"));
-  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("O.dt = " + std::to_string(dt) + " is outside (0, inf)");
   settings_.dt = dt;
   const std::string stem = "step-" + std::to_string(bp::extract<long>(O.attr("iter"))());
   if (dimension == 2) {
@@ -489,6 +522,7 @@ bp::dict YadeStepper::info() const {
   d["dimension"] = dimension_;
   d["readSeconds"] = readSeconds_;
   d["writeSeconds"] = writeSeconds_;
+  d["mirrorSeconds"] = mirrorSeconds_;
   d["walls"] = static_cast<int>(wallBodies_.size());
   if (dimension_ == 2) {
     common(last_, d);
@@ -551,8 +585,9 @@ bp::list YadeStepper::contacts() const {
 // The active contacts of the last step as YADE interactions with their forces (mirrorInteractions):
 // normalForce and shearForce are the force on the second body (YADE's convention), id1 the first grain or,
 // for a wall contact, the wall (the force on the grain is then p n - q).
-void YadeStepper::mirror(const bp::object& O) const {
+void YadeStepper::mirror(const bp::object& O) {
   if (!hasResult_) return;
+  const auto t0 = Clock::now();
   O.attr("interactions").attr("clear")();
   const bp::object create = bp::import("yade.utils").attr("createInteraction");
   const auto put = [&](const auto& c, const Vector3& normal, const Vector3& q) {
@@ -570,6 +605,7 @@ void YadeStepper::mirror(const bp::object& O) const {
   } else {
     for (const SphereContactResult& c : last3_.contacts) put(c, Vector3(c.normal), Vector3(c.q));
   }
+  mirrorSeconds_ = secondsSince(t0);
 }
 
 }  // namespace gcd

@@ -46,7 +46,7 @@ class YadeStepper {
   boost::python::list contacts() const;
   /// Replaces O.interactions by the last step's active contacts and their forces (mirrorInteractions; YADE's
   /// interaction dispatchers must be in O.engines, as gcd.mirrorLoop() puts them).
-  void mirror(const boost::python::object& O) const;
+  void mirror(const boost::python::object& O);
   /// The tangential spring's memory (Scene::tangentialForces) as a list of (a, b, wall, q), and its
   /// replacement: a new session of the same engine that follows on from this one keeps its springs.
   boost::python::list tangentialForces() const;
@@ -84,6 +84,7 @@ class YadeStepper {
   bool hasResult_ = false;
   double readSeconds_ = 0.0;
   double writeSeconds_ = 0.0;
+  double mirrorSeconds_ = 0.0;  ///< the last mirror() (0 before any)
 };
 
 }  // namespace gcd

@@ -119,19 +119,40 @@ def test_bad_scene_fails_with_a_clear_message_and_moves_nothing(O):
     assert O.iter == 0
 
 
+def test_a_scene_that_fails_to_read_leaves_the_last_step_reported(O):
+    """A body the engine rejects after others were read (an axis-2 wall in 2D; a new disc was added with it)
+    leaves info() on the last step that ran, not on a half-read scene."""
+    m = material(O)
+    disc(O, (0.0, 0.5), 0.5, m)
+    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=m))
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0))]
+    O.dt = 0.01
+    O.step()
+    before = dict(gcd.info())
+    disc(O, (3.0, 0.5), 0.5, m)  # read before the walls: a half-read scene would count two discs
+    bad = O.bodies.append(utils.wall(-1.0, axis=2, sense=1, material=m))
+    with pytest.raises(RuntimeError, match="body %d: a Wall with axis 2" % bad):
+        O.step()
+    after = gcd.info()
+    assert (after["walls"], after["discs"], after["iterations"]) == (before["walls"], before["discs"],
+                                                                      before["iterations"])
+    assert after["wallForces"] == before["wallForces"]
+
+
 def test_each_contact_takes_the_friction_of_its_own_materials(O):
-    """Materials are read once per step each (shared by their bodies): three discs resting on a floor, two
-    sharing a material and one with its own, and the floor's; every contact's mu is from the smaller of its
-    two friction angles."""
+    """Materials are read once per step each (shared by their bodies): four discs resting on a floor, two
+    sharing a material, one with its own and one with a material outside O.materials (id -1), and the
+    floor's; every contact's mu is from the smaller of its two friction angles."""
     rough, smooth, floorMat = material(O, friction=0.6), material(O, friction=0.2), material(O, friction=0.4)
-    ids = [disc(O, (x, 0.5), 0.5, m) for x, m in ((0.0, rough), (3.0, smooth), (6.0, rough))]
+    loose = yade.wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=0.3, density=1000.0)  # not in O.materials
+    ids = [disc(O, (x, 0.5), 0.5, m) for x, m in ((0.0, rough), (3.0, smooth), (6.0, rough), (9.0, loose))]
     floor = O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=floorMat))
     O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0))]
     O.dt = 0.01
     O.step()
     mu = {tuple(c["ids"]): c["mu"] for c in gcd.contacts()}
-    assert len(mu) == 3
-    for i, angle in zip(ids, (0.4, 0.2, 0.4)):  # the smaller friction angle of the pair
+    assert len(mu) == 4
+    for i, angle in zip(ids, (0.4, 0.2, 0.4, 0.3)):  # the smaller friction angle of the pair
         key = (i, floor) if (i, floor) in mu else (floor, i)
         assert mu[key] == pytest.approx(math.tan(angle), rel=1e-12)
 
