@@ -57,12 +57,12 @@ def cvxoptSolve(pb):
     if "cones" not in pb:
         raise RuntimeError("a force-form (LCP) file: CVXOPT solves only the conic programs")
     solvers.options.update({"show_progress": False, "maxiters": 200})
-    sizes = [c["size"] for c in pb["cones"]]
-    start = numpy.concatenate([[0], numpy.cumsum(sizes)])
-    orthant = [r for c, k in zip(pb["cones"], range(len(sizes))) if c["kind"] == "orthant"
-               for r in range(start[k], start[k + 1])]
-    soc = [r for c, k in zip(pb["cones"], range(len(sizes))) if c["kind"] == "soc"
-           for r in range(start[k], start[k + 1])]
+    start = numpy.cumsum([0] + [c["size"] for c in pb["cones"]])
+
+    def rowsOf(kind):
+        return [r for k, c in enumerate(pb["cones"]) if c["kind"] == kind for r in range(start[k], start[k + 1])]
+
+    orthant, soc = rowsOf("orthant"), rowsOf("soc")
     order = numpy.array(orthant + soc, dtype=int)
     where = numpy.empty(len(order), dtype=int)
     where[order] = numpy.arange(len(order))
