@@ -4,8 +4,10 @@
 
 #include <cholmod.h>
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 namespace gcd {
 namespace {
@@ -41,20 +43,9 @@ class CholmodSolver final : public LinearSolver {
   void analyse(const SparsePattern& p) override {
     freeWorkspace();
     n_ = p.n;
-    std::memset(&matrix_, 0, sizeof(matrix_));
-    matrix_.nrow = matrix_.ncol = static_cast<size_t>(p.n);
-    matrix_.nzmax = static_cast<size_t>(p.nnz());
-    matrix_.p = const_cast<int*>(p.colPtr.data());
-    matrix_.i = const_cast<int*>(p.rowIdx.data());
-    matrix_.x = nullptr;
-    matrix_.stype = 1;  // upper triangle stored
-    matrix_.itype = CHOLMOD_INT;
-    matrix_.xtype = CHOLMOD_PATTERN;
-    matrix_.dtype = CHOLMOD_DOUBLE;
-    matrix_.sorted = 1;
-    matrix_.packed = 1;
-    // AMD alone on small systems (the ordering is redone whenever the contact pattern changes, so its cost
-    // counts); AMD and METIS on large ones, keeping the one with less fill (30% fewer flops at 26,000 discs).
+    // The fill-reducing ordering of the pattern as given: AMD alone on small systems (the ordering is redone
+    // whenever the contact pattern changes, so its cost counts); AMD and METIS on large ones, keeping the one
+    // with less fill (30% fewer flops at 26,000 discs).
     common_.nmethods = 1;
     common_.method[0].ordering = CHOLMOD_AMD;
     if (ordering_ == Ordering::Metis) common_.method[0].ordering = CHOLMOD_METIS;
@@ -63,13 +54,34 @@ class CholmodSolver final : public LinearSolver {
       common_.nmethods = 2;
       common_.method[1].ordering = CHOLMOD_METIS;
     }
+    wrap(p.n, p.colPtr.data(), p.rowIdx.data(), p.nnz(), 1);
+    cholmod_factor* ordered = cholmod_analyze(&matrix_, &common_);
+    if (ordered == nullptr) throw std::runtime_error("CHOLMOD analyse failed");
+    perm_.assign(static_cast<const int*>(ordered->Perm), static_cast<const int*>(ordered->Perm) + n_);
+    const bool supernodal = ordered->is_super != 0;
+    cholmod_free_factor(&ordered, &common_);
+    // The matrix is handed to CHOLMOD already permuted, in the triangle its kernel reads without a copy (the
+    // upper one for the simplicial, the lower one for the supernodal factorisation), and analysed again in
+    // its natural order: cholmod_factorize then permutes and transposes nothing (it did both, into newly
+    // allocated matrices, at every factorisation).
+    permute(p, supernodal);
+    common_.nmethods = 1;
+    common_.method[0].ordering = CHOLMOD_NATURAL;
+    common_.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+    common_.postorder = 0;  // perm_ is postordered already; another postordering would undo the natural order
+    wrap(p.n, colPtr_.data(), rowIdx_.data(), static_cast<long>(rowIdx_.size()), supernodal ? -1 : 1);
     factor_ = cholmod_analyze(&matrix_, &common_);
+    common_.supernodal = CHOLMOD_AUTO;
+    common_.postorder = 1;
     if (factor_ == nullptr) throw std::runtime_error("CHOLMOD analyse failed");
     rhs_ = cholmod_zeros(static_cast<size_t>(n_), 1, CHOLMOD_REAL, &common_);
+    values_.assign(rowIdx_.size(), 0.0);
+    work_.assign(static_cast<size_t>(n_), 0.0);
   }
 
   bool factor(const double* values) override {
-    matrix_.x = const_cast<double*>(values);
+    for (size_t k = 0; k < target_.size(); ++k) values_[target_[k]] = values[k];
+    matrix_.x = values_.data();
     matrix_.xtype = CHOLMOD_REAL;
     const int ok = cholmod_factorize(&matrix_, factor_, &common_);
     matrix_.xtype = CHOLMOD_PATTERN;
@@ -78,10 +90,13 @@ class CholmodSolver final : public LinearSolver {
   }
 
   void substitute(const double* b, double* x) override {
-    std::memcpy(rhs_->x, b, sizeof(double) * static_cast<size_t>(n_));
+    auto* in = static_cast<double*>(rhs_->x);
+    for (int k = 0; k < n_; ++k) in[k] = b[perm_[k]];
     // cholmod_solve2 reuses solution_ and its workspaces between calls: no allocation per iteration.
     cholmod_solve2(CHOLMOD_A, factor_, rhs_, nullptr, &solution_, nullptr, &y_, &e_, &common_);
-    std::memcpy(x, solution_->x, sizeof(double) * static_cast<size_t>(n_));
+    const auto* out = static_cast<const double*>(solution_->x);
+    for (int k = 0; k < n_; ++k) work_[perm_[k]] = out[k];
+    std::memcpy(x, work_.data(), sizeof(double) * static_cast<size_t>(n_));
   }
 
   long factorNnz() const override {
@@ -112,6 +127,53 @@ class CholmodSolver final : public LinearSolver {
     if (e_ != nullptr) cholmod_free_dense(&e_, &common_);
   }
 
+  // The CHOLMOD wrapper of the permuted pattern (or, during analyse, of the given one).
+  void wrap(int n, const int* colPtr, const int* rowIdx, long nnz, int stype) {
+    std::memset(&matrix_, 0, sizeof(matrix_));
+    matrix_.nrow = matrix_.ncol = static_cast<size_t>(n);
+    matrix_.nzmax = static_cast<size_t>(nnz);
+    matrix_.p = const_cast<int*>(colPtr);
+    matrix_.i = const_cast<int*>(rowIdx);
+    matrix_.x = nullptr;
+    matrix_.stype = stype;  // 1: upper triangle stored, -1: lower
+    matrix_.itype = CHOLMOD_INT;
+    matrix_.xtype = CHOLMOD_PATTERN;
+    matrix_.dtype = CHOLMOD_DOUBLE;
+    matrix_.sorted = 1;
+    matrix_.packed = 1;
+  }
+
+  // P K P' of the upper-triangle pattern p, P the ordering perm_ (row k of P K P' is row perm_[k] of K),
+  // stored as its lower triangle or its upper one, rows sorted; target_[e] is where entry e of p goes.
+  void permute(const SparsePattern& p, bool lower) {
+    std::vector<int> inverse(static_cast<size_t>(n_));
+    for (int k = 0; k < n_; ++k) inverse[perm_[k]] = k;
+    const long nnz = p.nnz();
+    std::vector<int> row(static_cast<size_t>(nnz)), col(static_cast<size_t>(nnz));
+    colPtr_.assign(static_cast<size_t>(n_) + 1, 0);
+    for (int j = 0; j < n_; ++j)
+      for (int e = p.colPtr[j]; e < p.colPtr[j + 1]; ++e) {
+        const int a = inverse[p.rowIdx[e]], b = inverse[j];
+        row[e] = lower ? std::max(a, b) : std::min(a, b);
+        col[e] = lower ? std::min(a, b) : std::max(a, b);
+        ++colPtr_[col[e] + 1];
+      }
+    for (int j = 0; j < n_; ++j) colPtr_[j + 1] += colPtr_[j];
+    // Counting sort by row, then a stable scatter by column: rows come out sorted within each column.
+    std::vector<int> rowStart(static_cast<size_t>(n_) + 1, 0), byRow(static_cast<size_t>(nnz));
+    for (long e = 0; e < nnz; ++e) ++rowStart[row[e] + 1];
+    for (int i = 0; i < n_; ++i) rowStart[i + 1] += rowStart[i];
+    for (long e = 0; e < nnz; ++e) byRow[rowStart[row[e]]++] = static_cast<int>(e);
+    std::vector<int> fill(colPtr_.begin(), colPtr_.end() - 1);
+    rowIdx_.resize(static_cast<size_t>(nnz));
+    target_.resize(static_cast<size_t>(nnz));
+    for (const int e : byRow) {
+      const int at = fill[col[e]]++;
+      rowIdx_[at] = row[e];
+      target_[e] = at;
+    }
+  }
+
   Ordering ordering_;
   cholmod_common common_{};
   cholmod_sparse matrix_{};
@@ -121,6 +183,12 @@ class CholmodSolver final : public LinearSolver {
   cholmod_dense* y_ = nullptr;         // cholmod_solve2 workspace
   cholmod_dense* e_ = nullptr;         // cholmod_solve2 workspace
   int n_ = 0;
+  std::vector<int> perm_;      // the fill-reducing ordering
+  std::vector<int> colPtr_;    // the permuted pattern
+  std::vector<int> rowIdx_;
+  std::vector<int> target_;    // position in the permuted pattern of each entry of the given one
+  std::vector<double> values_; // the permuted values
+  std::vector<double> work_;   // (n) the solution before it is permuted back
 };
 
 }  // namespace
