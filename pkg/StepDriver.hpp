@@ -6,6 +6,7 @@
 #include "solver/SolverStatus.hpp"
 #include "util/Clock.hpp"
 
+#include <algorithm>
 #include <string>
 #include <utility>
 
@@ -63,18 +64,33 @@ void solveWithContactCheck(const StepSettings& s, Result& result, Assemble assem
 // result is the last substep's (state, contacts, forces) with the solve statistics of the applied substeps
 // accumulated (SolveInfo::accumulate: status and residuals the worst of them) plus the cost of the failed
 // attempts they replaced (SolveInfo::accumulateCost), and `substeps` set; if a substep still fails, that substep's result
-// (nothing to apply) with the attempts' iterations and factorisations summed.
+// (nothing to apply) with the attempts' iterations and factorisations summed. With `looseLevels` > 0 (a step
+// that was AlmostSolved, StepSettings::splitAlmostSolved) an AlmostSolved substep above that depth is split
+// again too.
+
+/// `info` with the cost (iterations, factorisations, solves, times) of `cost` instead of its own.
+inline SolveInfo withCost(SolveInfo info, const SolveInfo& cost) {
+  info.iterations = cost.iterations;
+  info.factorizations = cost.factorizations;
+  info.solves = cost.solves;
+  info.analyseSeconds = cost.analyseSeconds;
+  info.factorizationSeconds = cost.factorizationSeconds;
+  info.substitutionSeconds = cost.substitutionSeconds;
+  info.solveSeconds = cost.solveSeconds;
+  return info;
+}
 
 inline bool splittable(SolverStatus status) {
   return status == SolverStatus::Stalled || status == SolverStatus::MaxIterations ||
          status == SolverStatus::NumericalError;
 }
 
-/// `first`: the failed whole step; stepOnce(scene, dt) -> Result solves one (sub)step; apply(result, scene)
-/// writes a solved result into the scene. Result has solve, solved(), substeps, splitFrom, stepSeconds.
+/// `first`: the whole step that failed or was AlmostSolved; stepOnce(scene, dt) -> Result solves one
+/// (sub)step; apply(result, scene) writes a solved result into the scene. Result has solve, solved(),
+/// substeps, splitFrom, stepSeconds.
 template <class Scene, class Result, class StepOnce, class Apply>
-Result splitStep(const Scene& scene, double dt, int maxSplits, Result first, StepOnce stepOnce, Apply apply,
-                 Clock::time_point t0) {
+Result splitStep(const Scene& scene, double dt, int maxSplits, int looseLevels, Result first, StepOnce stepOnce,
+                 Apply apply, Clock::time_point t0) {
   Scene work = scene;
   SolveInfo total = first.solve;
   total.status = SolverStatus::Solved;
@@ -85,17 +101,16 @@ Result splitStep(const Scene& scene, double dt, int maxSplits, Result first, Ste
   // Advances `work` by h, in halves (recursively, down to maxSplits levels) where a solve does not converge.
   const auto advance = [&](auto&& self, double h, int depth) -> bool {
     Result r = stepOnce(work, h);
-    if (r.solved())
+    const bool loose = r.solve.status == SolverStatus::AlmostSolved && depth < looseLevels;
+    if (r.solved() && !loose) {
       total.accumulate(r.solve);
-    else
-      total.accumulateCost(r.solve);  // replaced by its halves (or the failure reported below)
-    if (r.solved()) {
       apply(r, work);
       ++substeps;
       out = std::move(r);
       return true;
     }
-    if (depth >= maxSplits || !splittable(r.solve.status)) {
+    total.accumulateCost(r.solve);  // replaced by its halves (or the failure reported below)
+    if (depth >= maxSplits || !(loose || splittable(r.solve.status))) {
       out = std::move(r);
       return false;
     }
@@ -104,9 +119,8 @@ Result splitStep(const Scene& scene, double dt, int maxSplits, Result first, Ste
   const bool ok = advance(advance, 0.5 * dt, 1) && advance(advance, 0.5 * dt, 1);
   out.substeps = substeps;
   const double seconds = secondsSince(t0);
-  if (!ok) {  // report the substep that failed (nothing to apply)
-    out.solve.iterations = total.iterations;
-    out.solve.factorizations = total.factorizations;
+  if (!ok) {  // report the substep that failed (nothing to apply), with the cost of every attempt
+    out.solve = withCost(out.solve, total);
     out.stepSeconds = seconds;
     return out;
   }
@@ -118,26 +132,34 @@ Result splitStep(const Scene& scene, double dt, int maxSplits, Result first, Ste
 
 /// The whole step (ContactDynamics::step, SphereDynamics::step): stepOnce(scene) with settings.dt; if that
 /// does not converge and splitting is allowed, splitStep with settings.dt set to each substep's length (and
-/// restored afterwards).
+/// restored afterwards). A whole step that is AlmostSolved is split likewise (StepSettings::splitAlmostSolved)
+/// and kept, with the attempt's cost, unless every substep is solved and the worst residual is lower (dynamic
+/// steps only: a static increment's dilation is nu times that increment's slip, so halves would change it).
 template <class Scene, class StepOnce, class Apply>
 auto takeStep(const Scene& scene, StepSettings& settings, ProblemExport& exporter, StepOnce stepOnce, Apply apply) {
   const auto t0 = Clock::now();
   exporter.beginStep();
   auto first = stepOnce(scene);
-  if (first.solved() || settings.maxSplits == 0 || !splittable(first.solve.status)) return first;
+  const int looseLevels =
+      settings.mode == StepMode::Dynamic ? std::min(settings.splitAlmostSolved, settings.maxSplits) : 0;
+  const bool loose = first.solve.status == SolverStatus::AlmostSolved && looseLevels > 0;
+  if (!loose && (first.solved() || settings.maxSplits == 0 || !splittable(first.solve.status))) return first;
   const double dt = settings.dt;
   struct RestoreDt {
     StepSettings& s;
     double dt;
     ~RestoreDt() { s.dt = dt; }
   } restore{settings, dt};
-  return splitStep(
-      scene, dt, settings.maxSplits, std::move(first),
-      [&](const Scene& work, double h) {
-        settings.dt = h;
-        return stepOnce(work);
-      },
-      apply, t0);
+  const auto stepOnceWith = [&](const Scene& work, double h) {
+    settings.dt = h;
+    return stepOnce(work);
+  };
+  if (!loose) return splitStep(scene, dt, settings.maxSplits, 0, std::move(first), stepOnceWith, apply, t0);
+  auto split = splitStep(scene, dt, settings.maxSplits, looseLevels, first, stepOnceWith, apply, t0);
+  if (split.solved() && split.solve.residual < first.solve.residual) return split;
+  first.solve = withCost(first.solve, split.solve);  // the split's cost includes the whole step's
+  first.stepSeconds = split.stepSeconds;
+  return first;
 }
 
 }  // namespace gcd

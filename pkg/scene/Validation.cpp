@@ -127,6 +127,8 @@ void validateSettings(const StepSettings& s) {
     fail(who, "staticRegularization", s.staticRegularization, "[0, 1e-2]");
   if (!(s.mechanismBound > 0)) fail(who, "mechanismBound", s.mechanismBound, "(0, inf)");
   if (!(s.maxSplits >= 0 && s.maxSplits <= 10)) fail(who, "maxSplits", s.maxSplits, "[0, 10]");
+  if (!(s.splitAlmostSolved >= 0 && s.splitAlmostSolved <= 10))
+    fail(who, "splitAlmostSolved", s.splitAlmostSolved, "[0, 10]");
   validate(s.solver);
 }
 

@@ -8,8 +8,8 @@
 // Every iteration is one numeric factorisation and a few solves with it (predictor, corrector, correctors,
 // refinement); the symbolic analysis is done once per sparsity pattern and reused while it stays the same.
 // No allocation inside the iteration loop: every workspace array is sized before it (tested in
-// AllocationTest; the linear solver's own calls may allocate: CHOLMOD's numeric factorisation makes a
-// permuted copy of K each time, KLU's refactorisation allocates nothing).
+// AllocationTest; the linear solver's own calls may allocate: CHOLMOD's numeric factorisation of the K it
+// is handed already permuted copies nothing, KLU's refactorisation allocates nothing).
 #pragma once
 
 #include "solver/CompositeCone.hpp"

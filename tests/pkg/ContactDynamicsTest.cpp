@@ -121,22 +121,25 @@ TEST(ContactDynamics, SameInputGivesBitIdenticalOutput) {
   }
 }
 
+// A scripted (sub)step for the splitting driver's tests: its solve statistics and the time it ends at.
+struct ScriptedStep {
+  SolveInfo solve;
+  int substeps = 1;
+  SolverStatus splitFrom = SolverStatus::Solved;
+  double stepSeconds = 0.0;
+  double t = 0.0;  // the time this (sub)step ends at
+  bool solved() const { return solve.status == SolverStatus::Solved || solve.status == SolverStatus::AlmostSolved; }
+};
+struct Clocked {  // the scripted scene: only its time
+  double t = 0.0;
+};
+using Result = ScriptedStep;
+
 // The splitting driver on a scripted step (StepDriver.hpp): the whole step stalls at 1e-3, its first half
 // stalls at 5e-3 and is taken in quarters (solved at 1e-7 and 3e-7), the second half is solved at 2e-7. The
 // answer is made of the three applied substeps: residual the worst of them (3e-7, not the 5e-3 of the
 // attempt that was replaced), status Solved, three substeps, every attempt's iterations counted.
 TEST(StepDriver, SplitStepReportsTheAppliedSubstepsAndCountsEveryAttempt) {
-  struct Result {
-    SolveInfo solve;
-    int substeps = 1;
-    SolverStatus splitFrom = SolverStatus::Solved;
-    double stepSeconds = 0.0;
-    double t = 0.0;  // the time this (sub)step ends at
-    bool solved() const { return solve.status == SolverStatus::Solved || solve.status == SolverStatus::AlmostSolved; }
-  };
-  struct Clocked {
-    double t = 0.0;
-  };
   const auto attempt = [](double t0, double h) {
     Result r;
     r.solve.iterations = 10;
@@ -156,7 +159,7 @@ TEST(StepDriver, SplitStepReportsTheAppliedSubstepsAndCountsEveryAttempt) {
   const Clocked scene;
   const Result whole = attempt(0.0, 1.0);
   const Result r = splitStep(
-      scene, 1.0, 2, whole, [&](const Clocked& s, double h) { return attempt(s.t, h); },
+      scene, 1.0, 2, 0, whole, [&](const Clocked& s, double h) { return attempt(s.t, h); },
       [](const Result& res, Clocked& s) { s.t = res.t; }, Clock::now());
   EXPECT_EQ(r.solve.status, SolverStatus::Solved);
   EXPECT_DOUBLE_EQ(r.solve.residual, 3e-7);
@@ -164,6 +167,57 @@ TEST(StepDriver, SplitStepReportsTheAppliedSubstepsAndCountsEveryAttempt) {
   EXPECT_EQ(r.splitFrom, SolverStatus::Stalled);
   EXPECT_EQ(r.solve.iterations, 5 * 10);  // whole, first half, two quarters, second half
   EXPECT_DOUBLE_EQ(r.t, 1.0);
+}
+
+// A whole step solved only to the acceptable tolerance (AlmostSolved) is taken again in halves
+// (StepSettings::splitAlmostSolved, StepDriver.hpp's takeStep), on a scripted step: the halves replace it when
+// every one is solved and their worst residual is lower; otherwise the whole step stands, with the attempt's
+// cost added; splitAlmostSolved = 0, and the static limit (where halves would change the dilation), accept it
+// as it is.
+TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) {
+  const auto run = [](double firstHalfResidual, int splitAlmostSolved, StepMode mode = StepMode::Dynamic) {
+    StepSettings settings;
+    settings.mode = mode;
+    settings.dt = 1.0;
+    settings.maxSplits = 2;
+    settings.splitAlmostSolved = splitAlmostSolved;
+    ProblemExport exporter;
+    const auto stepOnce = [&](const Clocked& s) {
+      Result r;
+      r.solve.iterations = 10;
+      r.t = s.t + settings.dt;
+      const double residual = settings.dt == 1.0 ? 5e-5 : s.t == 0.0 ? firstHalfResidual : 2e-7;
+      r.solve.residual = residual;
+      r.solve.status = residual <= 1e-6 ? SolverStatus::Solved : SolverStatus::AlmostSolved;
+      return r;
+    };
+    return takeStep(Clocked{}, settings, exporter, stepOnce, [](const Result& res, Clocked& s) { s.t = res.t; });
+  };
+  const Result better = run(4e-7, 1);
+  EXPECT_EQ(better.solve.status, SolverStatus::Solved);
+  EXPECT_DOUBLE_EQ(better.solve.residual, 4e-7);
+  EXPECT_EQ(better.substeps, 2);
+  EXPECT_EQ(better.splitFrom, SolverStatus::AlmostSolved);
+  EXPECT_EQ(better.solve.iterations, 3 * 10);
+  EXPECT_DOUBLE_EQ(better.t, 1.0);
+
+  const Result worse = run(8e-5, 1);  // the first half is AlmostSolved too, at the last level it may split
+  EXPECT_EQ(worse.solve.status, SolverStatus::AlmostSolved);
+  EXPECT_DOUBLE_EQ(worse.solve.residual, 5e-5);
+  EXPECT_EQ(worse.substeps, 1);
+  EXPECT_EQ(worse.solve.iterations, 3 * 10);  // the whole step and the two halves tried
+  EXPECT_DOUBLE_EQ(worse.t, 1.0);
+
+  const Result deeper = run(8e-5, 2);  // that half is split again: quarters at 2e-7 (t > 0) and 8e-5
+  EXPECT_EQ(deeper.solve.status, SolverStatus::AlmostSolved);
+  EXPECT_EQ(deeper.solve.iterations, 5 * 10);  // whole, first half, its two quarters, second half
+
+  const Result asIs = run(4e-7, 0);
+  EXPECT_EQ(asIs.solve.status, SolverStatus::AlmostSolved);
+  EXPECT_EQ(asIs.solve.iterations, 10);
+  const Result increment = run(4e-7, 1, StepMode::Static);
+  EXPECT_EQ(increment.solve.status, SolverStatus::AlmostSolved);
+  EXPECT_EQ(increment.solve.iterations, 10);
 }
 
 TEST(ContactDynamics, UnconvergedSolveReportsStatusAndChangesNothing) {

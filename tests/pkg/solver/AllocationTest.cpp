@@ -1,6 +1,7 @@
 // The interior-point loop allocates nothing (InteriorPointSolver.hpp): the heap allocations of a solve do
 // not depend on how many iterations it takes, beyond those the linear solver makes inside its own calls
-// (CHOLMOD's numeric factorisation allocates its permuted copy of K; KLU's refactorisation nothing).
+// (CHOLMOD's solves; its numeric factorisation of the K CholmodSolver hands it already permuted allocates
+// nothing, as KLU's refactorisation).
 // malloc, calloc and realloc are counted by interposition (glibc's __libc_* entry points), which is why
 // this test is an executable of its own.
 #include "TestScenes.hpp"
@@ -104,10 +105,10 @@ Programs step(double nu) {
 
 TEST(Allocation, ConicLoopAllocatesNothing) {
   const Programs p = step(-1.0);
-  // The difference is CHOLMOD's own allocations in the extra factorisations and solves (its numeric
-  // factorisation allocates a permuted copy of K each time; Eigen's dense LLT, likewise, its blocking
-  // buffers).
+  // The difference is CHOLMOD's own allocations in the extra solves; its factorisations allocate nothing
+  // (before CholmodSolver permuted K itself, cholmod_factorize made two transposed copies of it each time).
   const auto [perFactor, perSolve] = cholmodAllocations();
+  EXPECT_EQ(perFactor, 0) << "CHOLMOD's simplicial factorisation of the pre-permuted K allocates";
   const Counted loose = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-3);
   const Counted tight = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-10);
   ASSERT_GE(tight.info.iterations, loose.info.iterations + 4);  // solves of different lengths
