@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace gcd {
 
@@ -64,9 +65,10 @@ void solveWithContactCheck(const StepSettings& s, Result& result, Assemble assem
 // result is the last substep's (state, contacts, forces) with the solve statistics of the applied substeps
 // accumulated (SolveInfo::accumulate: status and residuals the worst of them) plus the cost of the failed
 // attempts they replaced (SolveInfo::accumulateCost), and `substeps` set; if a substep still fails, that substep's result
-// (nothing to apply) with the attempts' iterations and factorisations summed. With `looseLevels` > 0 (a step
-// that was AlmostSolved, StepSettings::splitAlmostSolved) an AlmostSolved substep above that depth is split
-// again too.
+// (nothing to apply) with the cost of every attempt. An AlmostSolved substep above depth `looseLevels`
+// (StepSettings::splitAlmostSolved) is tried in halves as well, on a copy: they replace it when none fails
+// and each has a lower residual, otherwise it is applied as it was (so this never turns a usable substep into
+// a failure).
 
 /// `info` with the cost (iterations, factorisations, solves, times) of `cost` instead of its own.
 inline SolveInfo withCost(SolveInfo info, const SolveInfo& cost) {
@@ -92,41 +94,55 @@ template <class Scene, class Result, class StepOnce, class Apply>
 Result splitStep(const Scene& scene, double dt, int maxSplits, int looseLevels, Result first, StepOnce stepOnce,
                  Apply apply, Clock::time_point t0) {
   Scene work = scene;
-  SolveInfo total = first.solve;
-  total.status = SolverStatus::Solved;
-  total.residual = total.primalResidual = total.dualResidual = total.complementarity = 0.0;
-  total.stalled = false;
+  SolveInfo cost;  // of every attempt, the whole step's included
+  cost.accumulateCost(first.solve);
+  std::vector<SolveInfo> applied;  // the substeps that make the answer, in order
   Result out;
-  int substeps = 0;
-  // Advances `work` by h, in halves (recursively, down to maxSplits levels) where a solve does not converge.
+  const auto accept = [&](Result&& r) {
+    applied.push_back(r.solve);
+    apply(r, work);
+    out = std::move(r);
+  };
+  // Advances `work` by h, in halves (recursively, down to maxSplits levels) where a solve does not converge;
+  // an AlmostSolved substep above looseLevels is tried in halves too and kept unless they do better.
   const auto advance = [&](auto&& self, double h, int depth) -> bool {
     Result r = stepOnce(work, h);
-    const bool loose = r.solve.status == SolverStatus::AlmostSolved && depth < looseLevels;
+    cost.accumulateCost(r.solve);
+    const bool loose = r.solve.status == SolverStatus::AlmostSolved && depth < looseLevels && depth < maxSplits;
     if (r.solved() && !loose) {
-      total.accumulate(r.solve);
-      apply(r, work);
-      ++substeps;
-      out = std::move(r);
+      accept(std::move(r));
       return true;
     }
-    total.accumulateCost(r.solve);  // replaced by its halves (or the failure reported below)
-    if (depth >= maxSplits || !(loose || splittable(r.solve.status))) {
+    if (loose) {
+      const Scene before = work;
+      const size_t kept = applied.size();
+      bool better = self(self, 0.5 * h, depth + 1) && self(self, 0.5 * h, depth + 1);
+      for (size_t k = kept; better && k < applied.size(); ++k) better = applied[k].residual < r.solve.residual;
+      if (better) return true;
+      work = before;
+      applied.resize(kept);
+      accept(std::move(r));
+      return true;
+    }
+    if (depth >= maxSplits || !splittable(r.solve.status)) {
       out = std::move(r);
       return false;
     }
     return self(self, 0.5 * h, depth + 1) && self(self, 0.5 * h, depth + 1);
   };
   const bool ok = advance(advance, 0.5 * dt, 1) && advance(advance, 0.5 * dt, 1);
-  out.substeps = substeps;
-  const double seconds = secondsSince(t0);
+  out.stepSeconds = secondsSince(t0);
   if (!ok) {  // report the substep that failed (nothing to apply), with the cost of every attempt
-    out.solve = withCost(out.solve, total);
-    out.stepSeconds = seconds;
+    out.solve = withCost(out.solve, cost);
+    out.substeps = static_cast<int>(applied.size());
     return out;
   }
-  out.solve = total;
+  SolveInfo total;  // status and residuals the worst of the applied substeps
+  total.status = SolverStatus::Solved;
+  for (const SolveInfo& a : applied) total.accumulate(a);
+  out.solve = withCost(total, cost);
+  out.substeps = static_cast<int>(applied.size());
   out.splitFrom = first.solve.status;
-  out.stepSeconds = seconds;
   return out;
 }
 
@@ -154,7 +170,7 @@ auto takeStep(const Scene& scene, StepSettings& settings, ProblemExport& exporte
     settings.dt = h;
     return stepOnce(work);
   };
-  if (!loose) return splitStep(scene, dt, settings.maxSplits, 0, std::move(first), stepOnceWith, apply, t0);
+  if (!loose) return splitStep(scene, dt, settings.maxSplits, looseLevels, std::move(first), stepOnceWith, apply, t0);
   auto split = splitStep(scene, dt, settings.maxSplits, looseLevels, first, stepOnceWith, apply, t0);
   if (split.solved() && split.solve.residual < first.solve.residual) return split;
   first.solve = withCost(first.solve, split.solve);  // the split's cost includes the whole step's

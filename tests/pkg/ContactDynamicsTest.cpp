@@ -215,6 +215,31 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
   const Result asIs = run(4e-7, 0);
   EXPECT_EQ(asIs.solve.status, SolverStatus::AlmostSolved);
   EXPECT_EQ(asIs.solve.iterations, 10);
+  // The first half of a failed step is AlmostSolved, its quarters stall: the half stands (no failure).
+  {
+    StepSettings settings;
+    settings.dt = 1.0;
+    settings.splitAlmostSolved = 2;
+    ProblemExport exporter;
+    const auto stepOnce = [&](const Clocked& s) {
+      Result r;
+      r.solve.iterations = 10;
+      r.t = s.t + settings.dt;
+      const bool quarter = settings.dt == 0.25;
+      r.solve.residual = settings.dt == 1.0 ? 1e-3 : quarter ? 1e-3 : s.t == 0.0 ? 3e-5 : 2e-7;
+      r.solve.status = r.solve.residual <= 1e-6   ? SolverStatus::Solved
+                       : r.solve.residual <= 1e-4 ? SolverStatus::AlmostSolved
+                                                  : SolverStatus::Stalled;
+      return r;
+    };
+    const Result r =
+        takeStep(Clocked{}, settings, exporter, stepOnce, [](const Result& res, Clocked& s) { s.t = res.t; });
+    EXPECT_EQ(r.solve.status, SolverStatus::AlmostSolved);
+    EXPECT_DOUBLE_EQ(r.solve.residual, 3e-5);
+    EXPECT_EQ(r.substeps, 2);
+    EXPECT_EQ(r.solve.iterations, 4 * 10);  // whole, first half, its first quarter (stalled), second half
+    EXPECT_DOUBLE_EQ(r.t, 1.0);
+  }
   const Result increment = run(4e-7, 1, StepMode::Static);
   EXPECT_EQ(increment.solve.status, SolverStatus::AlmostSolved);
   EXPECT_EQ(increment.solve.iterations, 10);
