@@ -12,6 +12,7 @@
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
 //            --dilation NU (non-associated sliding: the force form with a sparse LU), --tangential-compliance EPS,
 //            --rolling-resistance ETA (every disc or sphere and wall, docs/formulation.md "Rolling resistance"),
+//            --split-almost-solved L (StepSettings::splitAlmostSolved: levels of halves tried for an AlmostSolved step),
 //            --dt SECONDS (instead of 0.04 sqrt(h/g), which grows with the box: the same dt at every size
 //            separates the effect of size from that of a longer step),
 //            --export DIR (writes the program of every solve to DIR/bench-N.json, -stepK with --steps, docs/problem-format.md)
@@ -44,6 +45,7 @@ struct Options {
   double dilation = -1.0;
   double tangentialCompliance = gcd::StepSettings{}.tangentialCompliance;
   double rollingResistance = 0.0;
+  int splitAlmostSolved = gcd::StepSettings{}.splitAlmostSolved;
   double dt = 0.0;  ///< seconds; 0: 0.04 sqrt(h/g)
   std::string exportDirectory;
 };
@@ -74,6 +76,8 @@ Options parse(int argc, char** argv) {
       o.tangentialCompliance = std::atof(value().c_str());
     } else if (arg == "--rolling-resistance") {
       o.rollingResistance = std::atof(value().c_str());
+    } else if (arg == "--split-almost-solved") {
+      o.splitAlmostSolved = std::atoi(value().c_str());
     } else if (arg == "--dimension") {
       o.dimension = std::atoi(value().c_str());
       if (o.dimension != 2 && o.dimension != 3) {
@@ -100,7 +104,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis]\n");
       std::exit(2);
     }
   }
@@ -192,6 +196,7 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   settings.contacts.triangulation = opt.triangulation;
   settings.dilation = opt.dilation;
   settings.tangentialCompliance = opt.tangentialCompliance;
+  settings.splitAlmostSolved = opt.splitAlmostSolved;
   settings.solver.ordering = opt.ordering;
   return settings;
 }

@@ -2,7 +2,8 @@
 
     /usr/bin/python3 examples/column_nonassociated.py --out DIR [--particles 1500] [--aspect 1.42] [--mu 0.5]
         [--tbar 4] [--steps-list 25 50 100 200] [--dilations -1 0.01] [--snapshot-steps 100]
-        [--acceptable-tolerance 1e-4] [--stall-iterations 10] [--max-iterations 50] [--prefix column_nonassoc_]
+        [--acceptable-tolerance 1e-4] [--stall-iterations 10] [--max-iterations 50] [--split-almost-solved 1]
+        [--seed 1] [--prefix column_nonassoc_]
 
 (or `yade-double -n -x examples/column_nonassociated.py ...`; /usr/bin/python3 needs YADE's py directory and
 build/py on PYTHONPATH.) One column (a = h0/L0 = 1.42, ~1,500 discs, d_max/d_min = 2.3, mu = 0.5 on the grains
@@ -15,9 +16,9 @@ wall time. A step that does not converge (gcd.StepError) is recorded with its me
 study goes on with the next one.
 
 The engine's acceptance of stalled solves is `--acceptable-tolerance` (engine default 1e-4), after which it
-retries a step in halves (`maxSplits`, 2 levels). At the engine defaults (its tangential spring for nu < mu,
-tangentialCompliance 0.1) every step of the 25- to 400-step runs on the 1,500-disc column is accepted, 60-96 %
-of them solved to 1e-6. With the rigid rule,
+retries a step in halves (`maxSplits`, 2 levels; an almost solved step too, `splitAlmostSolved`). At the
+engine defaults (its tangential spring for nu < mu, tangentialCompliance 0.1) every step of the 25- to
+400-step runs on the 1,500-disc column is accepted, 88-99.5 % of them solved to 1e-6. With the rigid rule,
 `--tangential-compliance 0`, the LCP stalls above 1e-4 within the first steps and the runs stop there (the
 README has the numbers). The paper (4.5, Fig. 9) keeps whatever the LCP reached after 50 iterations:
 `--acceptable-tolerance 0.99 --stall-iterations 50` is that reading.

@@ -10,13 +10,15 @@ SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
                   ("stall_iterations", "stallIterations", int),
                   ("max_iterations", "maxIterations", int),
                   ("tangential_compliance", "tangentialCompliance", float),
-                  ("rolling_resistance", "rollingResistance", float))
+                  ("rolling_resistance", "rollingResistance", float),
+                  ("split_almost_solved", "splitAlmostSolved", int))
 
 
 def addSolverArguments(parser):
-    """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance, --rolling-resistance
-    (default: the engine's; --tangential-compliance 0 is the rigid rule; --rolling-resistance ETA replaces the
-    materials' rolling resistance)."""
+    """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance, --rolling-resistance,
+    --split-almost-solved (default: the engine's; --tangential-compliance 0 is the rigid rule; --rolling-resistance
+    ETA replaces the materials' rolling resistance; --split-almost-solved 0 accepts almost solved steps as they
+    are)."""
     for dest, attribute, kind in SOLVER_OPTIONS:
         parser.add_argument("--" + dest.replace("_", "-"), type=kind, default=None,
                             help="engine %s (default: gcd's)" % attribute)
