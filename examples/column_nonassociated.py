@@ -2,7 +2,7 @@
 
     /usr/bin/python3 examples/column_nonassociated.py --out DIR [--particles 1500] [--aspect 1.42] [--mu 0.5]
         [--tbar 4] [--steps-list 25 50 100 200] [--dilations -1 0.01] [--snapshot-steps 100]
-        [--acceptable-tolerance 1e-4] [--stall-iterations 10] [--max-iterations 50] [--split-almost-solved 1]
+        [--acceptable-tolerance 1e-4] [--stall-iterations 10] [--max-iterations 50] [--split-almost-solved 2]
         [--seed 1] [--prefix column_nonassoc_]
 
 (or `yade-double -n -x examples/column_nonassociated.py ...`; /usr/bin/python3 needs YADE's py directory and

@@ -372,6 +372,7 @@ TEST(NonAssociated, StallRuleReturnsTheBestIterateWithItsStatus) {
   StepSettings s = packingStep(0.0);
   s.solver.tolerance = 1e-15;
   s.solver.stallIterations = 4;
+  s.splitAlmostSolved = 0;  // one solve's stall rule, not the driver's retries in halves
   const StepResult r = ContactDynamics(s).step(scene);
   EXPECT_EQ(r.solve.status, SolverStatus::AlmostSolved) << toString(r.solve.status);
   EXPECT_TRUE(r.solve.stalled);
@@ -395,6 +396,7 @@ TEST(NonAssociated, StalledStepIsTakenInHalves) {
   const Scene scene = randomPacking(300, 4, 3.0);
   StepSettings s = packingStep(0.01);
   s.maxSplits = 0;
+  s.splitAlmostSolved = 0;  // the halves as they come (almost solved ones not split again): comparable below
   const StepResult whole = ContactDynamics(s).step(scene);
   ASSERT_EQ(whole.solve.status, SolverStatus::Stalled) << "the scene no longer stalls: pick another";
   EXPECT_FALSE(whole.solved());
