@@ -18,7 +18,8 @@ study goes on with the next one.
 The engine's acceptance of stalled solves is `--acceptable-tolerance` (engine default 1e-4), after which it
 retries a step in halves (`maxSplits`, 2 levels; an almost solved step too, `splitAlmostSolved`). At the
 engine defaults (its tangential spring for nu < mu, tangentialCompliance 0.1) every step of the 25- to
-400-step runs on the 1,500-disc column is accepted, 88-99.5 % of them solved to 1e-6. With the rigid rule,
+400-step runs on the 1,500-disc column is accepted, 94-99 % of them solved to 1e-6 from 50 steps on (72 % at
+25). With the rigid rule,
 `--tangential-compliance 0`, the LCP stalls above 1e-4 within the first steps and the runs stop there (the
 README has the numbers). The paper (4.5, Fig. 9) keeps whatever the LCP reached after 50 iterations:
 `--acceptable-tolerance 0.99 --stall-iterations 50` is that reading.
