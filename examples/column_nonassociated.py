@@ -16,7 +16,7 @@ wall time. A step that does not converge (gcd.StepError) is recorded with its me
 study goes on with the next one.
 
 The engine's acceptance of stalled solves is `--acceptable-tolerance` (engine default 1e-4), after which it
-retries a step in halves (`maxSplits`, 2 levels; an almost solved step too, `splitAlmostSolved`). At the
+retries a step in halves (`maxSplits`, 3 levels; an almost solved step too, `splitAlmostSolved`, 2). At the
 engine defaults (its tangential spring for nu < mu, tangentialCompliance 0.1) every step of the 25- to
 400-step runs on the 1,500-disc column is accepted, 94-99 % of them solved to 1e-6 from 50 steps on (72 % at
 25). With the rigid rule,

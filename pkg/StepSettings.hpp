@@ -64,9 +64,10 @@ struct StepSettings {
   double mechanismBound = 10.0;
   /// A step whose solve stalls or runs out of iterations (status Stalled, MaxIterations, NumericalError) is
   /// retried as two half steps (half the time step, or half the increment in the static limit), each split
-  /// again up to this many levels (2: at most 4 substeps). Smaller steps are better conditioned (M-bar
-  /// grows as 1/dt^2). 0: no retry. Range [0, 10].
-  int maxSplits = 2;
+  /// again up to this many levels (3: at most 8 substeps). Smaller steps are better conditioned (M-bar
+  /// grows as 1/dt^2). 3 since 2026-12-18: a Coulomb column (lube_runout.py, a = 2, nu = 0) reached a step
+  /// that stalled above acceptableTolerance in quarters and was solved in eighths. 0: no retry. Range [0, 10].
+  int maxSplits = 3;
   /// A step solved only to the acceptable tolerance (AlmostSolved: the solve stalled between tolerance and
   /// acceptableTolerance) is taken again in halves, down to this many levels (at most maxSplits), substeps
   /// still AlmostSolved split again like failures; the halves replace the step when all of them are solved

@@ -219,6 +219,7 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
   {
     StepSettings settings;
     settings.dt = 1.0;
+    settings.maxSplits = 2;
     settings.splitAlmostSolved = 2;
     ProblemExport exporter;
     const auto stepOnce = [&](const Clocked& s) {
