@@ -70,9 +70,9 @@ struct StepSettings {
   int maxSplits = 3;
   /// A step solved only to the acceptable tolerance (AlmostSolved: the solve stalled between tolerance and
   /// acceptableTolerance) is taken again in halves, down to this many levels (at most maxSplits), substeps
-  /// still AlmostSolved split again like failures; the halves replace the step when all of them are solved
-  /// and their worst residual is lower, otherwise the step stands as it was (its status AlmostSolved, the
-  /// attempt's cost added). An accepted unconverged step is a physics error, not a footnote: this trades
+  /// still AlmostSolved split again like failures; the halves replace the step when none of them fails and
+  /// each has a lower residual, otherwise the step stands as it was (its status AlmostSolved, the attempt's
+  /// cost added). An accepted unconverged step is a physics error, not a footnote: this trades
   /// solves for steps solved to the tolerance. Dynamic steps only: in the static limit the gap a sliding
   /// contact opens is nu times the increment's slip, so halving an increment would change the answer, not
   /// refine it. 0: accept AlmostSolved steps as they are. Range [0, 10].
