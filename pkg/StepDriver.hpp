@@ -87,7 +87,8 @@ inline bool splittable(SolverStatus status) {
          status == SolverStatus::NumericalError;
 }
 
-/// `first`: the whole step that failed or was AlmostSolved; stepOnce(scene, dt) -> Result solves one
+/// `first`: the whole step that failed or was AlmostSolved (then returned as it was, with the cost of the
+/// attempt, unless the halves do better, as for a substep); stepOnce(scene, dt) -> Result solves one
 /// (sub)step; apply(result, scene) writes a solved result into the scene. Result has solve, solved(),
 /// substeps, splitFrom, stepSeconds.
 template <class Scene, class Result, class StepOnce, class Apply>
@@ -103,6 +104,12 @@ Result splitStep(const Scene& scene, double dt, int maxSplits, int looseLevels, 
     apply(r, work);
     out = std::move(r);
   };
+  // Every substep applied from index `from` on has a lower residual than `residual`.
+  const auto lower = [&](size_t from, double residual) {
+    for (size_t k = from; k < applied.size(); ++k)
+      if (!(applied[k].residual < residual)) return false;
+    return true;
+  };
   // Advances `work` by h, in halves (recursively, down to maxSplits levels) where a solve does not converge;
   // an AlmostSolved substep above looseLevels is tried in halves too and kept unless they do better.
   const auto advance = [&](auto&& self, double h, int depth) -> bool {
@@ -116,9 +123,8 @@ Result splitStep(const Scene& scene, double dt, int maxSplits, int looseLevels, 
     if (loose) {
       const Scene before = work;
       const size_t kept = applied.size();
-      bool better = self(self, 0.5 * h, depth + 1) && self(self, 0.5 * h, depth + 1);
-      for (size_t k = kept; better && k < applied.size(); ++k) better = applied[k].residual < r.solve.residual;
-      if (better) return true;
+      if (self(self, 0.5 * h, depth + 1) && self(self, 0.5 * h, depth + 1) && lower(kept, r.solve.residual))
+        return true;
       work = before;
       applied.resize(kept);
       accept(std::move(r));
@@ -131,6 +137,11 @@ Result splitStep(const Scene& scene, double dt, int maxSplits, int looseLevels, 
     return self(self, 0.5 * h, depth + 1) && self(self, 0.5 * h, depth + 1);
   };
   const bool ok = advance(advance, 0.5 * dt, 1) && advance(advance, 0.5 * dt, 1);
+  if (first.solve.status == SolverStatus::AlmostSolved && !(ok && lower(0, first.solve.residual))) {
+    first.solve = withCost(first.solve, cost);  // the whole step stands
+    first.stepSeconds = secondsSince(t0);
+    return first;
+  }
   out.stepSeconds = secondsSince(t0);
   if (!ok) {  // report the substep that failed (nothing to apply), with the cost of every attempt
     out.solve = withCost(out.solve, cost);
@@ -170,12 +181,7 @@ auto takeStep(const Scene& scene, StepSettings& settings, ProblemExport& exporte
     settings.dt = h;
     return stepOnce(work);
   };
-  if (!loose) return splitStep(scene, dt, settings.maxSplits, looseLevels, std::move(first), stepOnceWith, apply, t0);
-  auto split = splitStep(scene, dt, settings.maxSplits, looseLevels, first, stepOnceWith, apply, t0);
-  if (split.solved() && split.solve.residual < first.solve.residual) return split;
-  first.solve = withCost(first.solve, split.solve);  // the split's cost includes the whole step's
-  first.stepSeconds = split.stepSeconds;
-  return first;
+  return splitStep(scene, dt, settings.maxSplits, looseLevels, std::move(first), stepOnceWith, apply, t0);
 }
 
 }  // namespace gcd

@@ -76,7 +76,6 @@ class CholmodSolver final : public LinearSolver {
     if (factor_ == nullptr) throw std::runtime_error("CHOLMOD analyse failed");
     rhs_ = cholmod_zeros(static_cast<size_t>(n_), 1, CHOLMOD_REAL, &common_);
     values_.assign(rowIdx_.size(), 0.0);
-    work_.assign(static_cast<size_t>(n_), 0.0);
   }
 
   bool factor(const double* values) override {
@@ -95,8 +94,7 @@ class CholmodSolver final : public LinearSolver {
     // cholmod_solve2 reuses solution_ and its workspaces between calls: no allocation per iteration.
     cholmod_solve2(CHOLMOD_A, factor_, rhs_, nullptr, &solution_, nullptr, &y_, &e_, &common_);
     const auto* out = static_cast<const double*>(solution_->x);
-    for (int k = 0; k < n_; ++k) work_[perm_[k]] = out[k];
-    std::memcpy(x, work_.data(), sizeof(double) * static_cast<size_t>(n_));
+    for (int k = 0; k < n_; ++k) x[perm_[k]] = out[k];  // b is read already: x may alias it
   }
 
   long factorNnz() const override {
@@ -188,7 +186,6 @@ class CholmodSolver final : public LinearSolver {
   std::vector<int> rowIdx_;
   std::vector<int> target_;    // position in the permuted pattern of each entry of the given one
   std::vector<double> values_; // the permuted values
-  std::vector<double> work_;   // (n) the solution before it is permuted back
 };
 
 }  // namespace
