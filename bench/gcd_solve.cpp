@@ -1,5 +1,6 @@
 // gcd-solve: solves a stored problem (docs/problem-format.md) with gcd's interior-point solver and prints
-// one JSON line: status, iterations, objective, residual, seconds, factorizations, factorization_seconds.
+// one JSON line: status, iterations, objective, residual, seconds, factorizations, factorization_seconds,
+// stalled, solves, substitution_seconds, analyse_seconds.
 //
 //   gcd-solve FILE.json [--tolerance T] [--write-solution OUT.json] [--history]
 //
@@ -57,9 +58,10 @@ int main(int argc, char** argv) {
     const gcd::SolveInfo& info = out.info;
     std::printf("{\"status\": \"%s\", \"iterations\": %d, \"objective\": %.17g, \"residual\": %.17g, "
                 "\"seconds\": %.6f, \"factorizations\": %d, \"factorization_seconds\": %.6f, \"stalled\": %s, "
-                "\"solves\": %d",
+                "\"solves\": %d, \"substitution_seconds\": %.6f, \"analyse_seconds\": %.6f",
                 gcd::toString(info.status), info.iterations, out.objective, info.residual, seconds,
-                info.factorizations, info.factorizationSeconds, info.stalled ? "true" : "false", info.solves);
+                info.factorizations, info.factorizationSeconds, info.stalled ? "true" : "false", info.solves,
+                info.substitutionSeconds, info.analyseSeconds);
     if (history) {
       std::printf(", \"residual_history\": [");
       for (size_t k = 0; k < info.residualHistory.size(); ++k)

@@ -3,6 +3,7 @@
 #include "solver/LinearSolver.hpp"
 
 #include <cholmod.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cstring>
@@ -13,6 +14,25 @@ namespace gcd {
 namespace {
 
 constexpr int kMetisFrom = 30000;  // unknowns
+
+// CHOLMOD's supernodal factorisation (SuiteSparse 5.12) scatters each supernode's columns of K in an OpenMP loop
+// with a fixed team of 4 threads (its compile-time CHOLMOD_OMP_NUM_THREADS, whatever OMP_NUM_THREADS says). On
+// this project's 2-core machine that team costs more than the copy it shares out: at 26,000 discs the
+// factorisations took 4.5 s per step with it and 2.5 s without (the same factors; the kernel's futex waits and
+// libgomp's spinning were 30 % of the step's profile), and a team of 2 was no faster than one thread. So the
+// factorisation runs its OpenMP regions inactive (max-active-levels 0 for its duration, then restored; the
+// caller's own OpenMP, YADE's included, is untouched). The dense kernels are OpenBLAS's, threaded by its own
+// settings.
+class SerialOpenMp {
+ public:
+  SerialOpenMp() : levels_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
+  ~SerialOpenMp() { omp_set_max_active_levels(levels_); }
+  SerialOpenMp(const SerialOpenMp&) = delete;
+  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
+
+ private:
+  int levels_;
+};
 
 class CholmodSolver final : public LinearSolver {
  public:
@@ -82,7 +102,11 @@ class CholmodSolver final : public LinearSolver {
     for (size_t k = 0; k < target_.size(); ++k) values_[target_[k]] = values[k];
     matrix_.x = values_.data();
     matrix_.xtype = CHOLMOD_REAL;
-    const int ok = cholmod_factorize(&matrix_, factor_, &common_);
+    int ok = 0;
+    {
+      const SerialOpenMp serial;
+      ok = cholmod_factorize(&matrix_, factor_, &common_);
+    }
     matrix_.xtype = CHOLMOD_PATTERN;
     matrix_.x = nullptr;
     return ok != 0 && common_.status == CHOLMOD_OK && factor_->minor == factor_->n;

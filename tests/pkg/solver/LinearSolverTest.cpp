@@ -6,6 +6,8 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <dirent.h>
+
 #include <random>
 
 namespace gcd::test {
@@ -61,6 +63,55 @@ TEST(LinearSolver, CholmodSolvesSymmetricPositiveDefinite) {
   auto solver = makeCholmodSolver();
   solver->analyse(m.pattern);
   expectSolves(*solver, m, 2);
+}
+
+// Threads of this process (Linux: the entries of /proc/self/task).
+int threadCount() {
+  DIR* dir = opendir("/proc/self/task");
+  if (dir == nullptr) return -1;
+  int n = 0;
+  while (const dirent* e = readdir(dir))
+    if (e->d_name[0] != '.') ++n;
+  closedir(dir);
+  return n;
+}
+
+// CHOLMOD's supernodal factorisation shares out the scatter of large supernodes to a fixed team of 4 OpenMP
+// threads whatever OMP_NUM_THREADS says; on 2 cores that cost more than it saved (CholmodSolver.cpp). The
+// factorisation of a 3D grid Laplacian (large supernodes) must leave the process with the threads it had, and
+// solve accurately.
+TEST(LinearSolver, CholmodSupernodalFactorisationStartsNoThreads) {
+  const int side = 28, n = side * side * side;
+  auto id = [side](int i, int j, int k) { return (k * side + j) * side + i; };
+  SparsePattern pattern;
+  pattern.n = n;
+  pattern.colPtr.assign(1, 0);
+  std::vector<double> values;
+  for (int k = 0; k < side; ++k)
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i) {  // column id(i, j, k): its lower neighbours, then the diagonal
+        if (k > 0) pattern.rowIdx.push_back(id(i, j, k - 1)), values.push_back(-1.0);
+        if (j > 0) pattern.rowIdx.push_back(id(i, j - 1, k)), values.push_back(-1.0);
+        if (i > 0) pattern.rowIdx.push_back(id(i - 1, j, k)), values.push_back(-1.0);
+        pattern.rowIdx.push_back(id(i, j, k));
+        values.push_back(6.5);
+        pattern.colPtr.push_back(static_cast<int>(pattern.rowIdx.size()));
+      }
+  const int before = threadCount();
+  ASSERT_GT(before, 0);
+  auto solver = makeCholmodSolver(Ordering::Metis);
+  solver->analyse(pattern);
+  ASSERT_TRUE(solver->factor(values.data()));
+  EXPECT_EQ(threadCount(), before);
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 1.0), x(n), r = -b;
+  solver->solve(b.data(), x.data());
+  for (int j = 0; j < n; ++j)  // r = K x - b from the upper triangle
+    for (int e = pattern.colPtr[j]; e < pattern.colPtr[j + 1]; ++e) {
+      const int i = pattern.rowIdx[e];
+      r[i] += values[e] * x[j];
+      if (i != j) r[j] += values[e] * x[i];
+    }
+  EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-12);
 }
 
 TEST(LinearSolver, KluAndUmfpackSolveUnsymmetricAndRefactor) {
