@@ -31,7 +31,7 @@ void ConicKkt::prepare(SolveInfo& info) {
   solves_ = 0;
   y_->setZero(n);
   for (Eigen::VectorXd* v : {&rd_, &atz_, &hy_, &r1_, &e1_, &cy_, &rhs_, &dy_, &keepDy_, &bestY_}) v->setZero(n);
-  for (Eigen::VectorXd* v : {&rp_, &r2_, &shift_, &w_, &e2_, &w2dz_, &cz_, &ay_}) v->setZero(m);
+  for (Eigen::VectorXd* v : {&rp_, &r2_, &keepR2_, &shift_, &w_, &e2_, &w2dz_, &cz_, &ay_}) v->setZero(m);
 }
 
 void ConicKkt::assemble(const CompositeCone& cones, const Eigen::VectorXd*, const Eigen::VectorXd*) {
@@ -105,16 +105,22 @@ void ConicKkt::solveReduced(const CompositeCone& cones, const Eigen::VectorXd& r
 }
 
 // Newton direction (eqs. 49, 55-57) for the complementarity right-hand side d: with ds eliminated,
-//   H dy + A' dz = -r_d,   A dy - W^2 dz = -r_p + W (lambda \ d),   ds = -r_p - A dy,
-// refined against the unregularised W^2.
+//   H dy + A' dz = -r_d,   A dy - W^2 dz = -r_p + W (lambda \ d),   ds = -r_p - A dy.
 void ConicKkt::direction(const CompositeCone& cones, const Eigen::VectorXd&, const Eigen::VectorXd& z,
-                         const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
-                         Eigen::VectorXd& dz) {
+                         const Eigen::VectorXd& d, Eigen::VectorXd& ds, Eigen::VectorXd& dz) {
   const ConicProblem& pb = *pb_;
   r1_ = -rd_;
   cones.rhsShift(z, d, shift_);
   r2_ = shift_ - rp_;
   solveReduced(cones, r1_, r2_, dy_, dz);
+  pb.multiply(dy_, ay_);
+  ds = -rp_ - ay_;
+}
+
+// The same system refined against the unregularised W^2.
+void ConicKkt::refine(const CompositeCone& cones, const Eigen::VectorXd&, const Eigen::VectorXd&,
+                      const Eigen::VectorXd&, double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) {
+  const ConicProblem& pb = *pb_;
   double previous = std::numeric_limits<double>::infinity();
   for (int k = 0; k < kRefinementSteps; ++k) {
     pb.hessianMultiply(dy_, hy_);

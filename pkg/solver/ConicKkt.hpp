@@ -38,10 +38,17 @@ class ConicKkt final : public KktSystem {
   ResidualNorms residuals(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                           double mu) override;
   void direction(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
-                 const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
-                 Eigen::VectorXd& dz) override;
-  void keepDirection() override { keepDy_ = dy_; }
-  void restoreDirection() override { dy_ = keepDy_; }
+                 const Eigen::VectorXd& d, Eigen::VectorXd& ds, Eigen::VectorXd& dz) override;
+  void refine(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
+              const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) override;
+  void keepDirection() override {
+    keepDy_ = dy_;
+    keepR2_ = r2_;
+  }
+  void restoreDirection() override {
+    dy_ = keepDy_;
+    r2_ = keepR2_;
+  }
   void step(double alpha) override { *y_ += alpha * dy_; }
   void keepBest() override { bestY_ = *y_; }
   void restoreBest() override { *y_ = bestY_; }
@@ -83,6 +90,7 @@ class ConicKkt final : public KktSystem {
   Eigen::VectorXd ay_;      ///< (m) A y or A dy
   Eigen::VectorXd dy_;      ///< (n) direction
   Eigen::VectorXd keepDy_;  ///< (n) direction before a centrality corrector
+  Eigen::VectorXd keepR2_;  ///< (m) its r2
   Eigen::VectorXd bestY_;   ///< (n) unknowns of the best iterate
 };
 

@@ -217,13 +217,15 @@ SolverStatus InteriorPointSolver::termination(KktSystem& kkt, const Eigen::Vecto
 // The search direction in ds_, dz_ (and the KKT system's own part) from the factorisation just made:
 // Mehrotra's affine predictor, its centring parameter sigma = (mu_aff / mu)^3 and the combined corrector
 // (eq. 54); then Gondzio's centrality correctors, each one more solve, kept only if it lengthens the step.
-// Returns the step to the boundary of the cones.
+// Only the direction taken is refined (the predictor sets sigma and the second-order term, a corrector is
+// judged by its step length: neither needs the accuracy of the step itself; at 26,000 discs refining them
+// too cost 160 instead of N solves for the same iterations). Returns the step to the boundary of the cones.
 double InteriorPointSolver::searchDirection(KktSystem& kkt, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                                             double mu, double refinementTarget) {
   double sigmaMu = 0.5 * mu;  // without the predictor: eq. (48) with gamma = 0.5/m
   if (settings_.predictorCorrector) {
     cones_.affineRhs(s, z, d_);
-    kkt.direction(cones_, s, z, d_, refinementTarget, ds_, dz_);
+    kkt.direction(cones_, s, z, d_, ds_, dz_);
     const double alphaAff = std::min(1.0, cones_.stepLength(s, ds_, z, dz_));
     const double muAff = (s + alphaAff * ds_).dot(z + alphaAff * dz_) / cones_.degree();
     const double sigma = std::pow(std::max(muAff, 0.0) / mu, 3);
@@ -232,7 +234,7 @@ double InteriorPointSolver::searchDirection(KktSystem& kkt, const Eigen::VectorX
   } else {
     cones_.centredRhs(s, z, sigmaMu, d_);
   }
-  kkt.direction(cones_, s, z, d_, refinementTarget, ds_, dz_);
+  kkt.direction(cones_, s, z, d_, ds_, dz_);
   double alphaMax = cones_.stepLength(s, ds_, z, dz_);
   // Push the products at a longer trial step back into [0.1, 10] sigma mu.
   for (int k = 0; k < settings_.centralityCorrectors && alphaMax < 1.0; ++k) {
@@ -242,7 +244,7 @@ double InteriorPointSolver::searchDirection(KktSystem& kkt, const Eigen::VectorX
     keepD_ = d_;
     kkt.keepDirection();
     cones_.gondzioCorrection(s, z, ds_, dz_, trial, 0.1 * sigmaMu, 10.0 * sigmaMu, d_);
-    kkt.direction(cones_, s, z, d_, refinementTarget, ds_, dz_);
+    kkt.direction(cones_, s, z, d_, ds_, dz_);
     const double alphaNew = cones_.stepLength(s, ds_, z, dz_);
     if (alphaNew >= 1.01 * alphaMax) {
       alphaMax = alphaNew;
@@ -254,7 +256,8 @@ double InteriorPointSolver::searchDirection(KktSystem& kkt, const Eigen::VectorX
       break;
     }
   }
-  return alphaMax;
+  kkt.refine(cones_, s, z, d_, refinementTarget, ds_, dz_);
+  return cones_.stepLength(s, ds_, z, dz_);
 }
 
 // The status and statistics of the solve. A solve that stalls, runs out of iterations or fails numerically

@@ -66,12 +66,18 @@ class KktSystem {
   /// Residuals of the iterate (own unknowns, s, z) with mu = s'z / degree.
   virtual ResidualNorms residuals(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                                   double mu) = 0;
-  /// The Newton direction for the complementarity right-hand side d (Cone.hpp): the system's own part, and
-  /// ds, dz. Iterative refinement stops below `refinementTarget` (scaled).
+  /// The Newton direction for the complementarity right-hand side d (Cone.hpp) from one solve with the
+  /// factorisation, unrefined: the system's own part, and ds, dz.
   virtual void direction(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
-                         const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
-                         Eigen::VectorXd& dz) = 0;
-  /// Keeps / restores the system's part of the current direction (around a Gondzio corrector).
+                         const Eigen::VectorXd& d, Eigen::VectorXd& ds, Eigen::VectorXd& dz) = 0;
+  /// Iterative refinement of the current direction (the last one computed or restored, d its right-hand
+  /// side) against the unregularised system until its error is below `refinementTarget` (scaled); ds, dz
+  /// recomputed. The loop refines only the direction it takes, not the predictor or a rejected corrector.
+  virtual void refine(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
+                      const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
+                      Eigen::VectorXd& dz) = 0;
+  /// Keeps / restores the system's part of the current direction and its right-hand side (around a Gondzio
+  /// corrector).
   virtual void keepDirection() = 0;
   virtual void restoreDirection() = 0;
   /// Moves the system's own unknowns by alpha times its direction.

@@ -92,7 +92,7 @@ void LcpKkt::prepare(SolveInfo& info) {
   dForce_.setOnes(m);
   for (Eigen::VectorXd* v : {&rd_, &bts_, &hy_, &r1_, &e1_, &cy_, &rhs_, &dy_, &keepDy_, &bestY_}) v->setZero(n);
   for (Eigen::VectorXd* v : {&rF_, &mv_}) v->setZero(m);
-  for (Eigen::VectorXd* v : {&rk_, &r2_, &e2_, &xr_, &by_, &csig_, &dsig_, &keepDsig_, &bestSig_}) v->setZero(k);
+  for (Eigen::VectorXd* v : {&rk_, &r2_, &keepR2_, &e2_, &xr_, &by_, &csig_, &dsig_, &keepDsig_, &bestSig_}) v->setZero(k);
 }
 
 namespace {
@@ -358,7 +358,7 @@ ResidualNorms LcpKkt::residuals(const CompositeCone& cones, const Eigen::VectorX
 }
 
 void LcpKkt::direction(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
-                       const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) {
+                       const Eigen::VectorXd& d, Eigen::VectorXd& ds, Eigen::VectorXd& dz) {
   const LcpProblem& pb = *pb_;
   mv_ = (z.cwiseProduct(rF_) - d).cwiseQuotient(s);  // orthant rows; a cone's rows are replaced
   coneRows(cones, rF_, d, -1.0, 1.0, mv_);
@@ -366,6 +366,12 @@ void LcpKkt::direction(const CompositeCone& cones, const Eigen::VectorXd& s, con
   r2_ = -rk_;
   pb.flowAdd(mv_, r2_);
   solveReduced(r1_, r2_, dy_, dsig_);
+  slackDirections(cones, s, z, d, ds, dz);
+}
+
+void LcpKkt::refine(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
+                    const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) {
+  const LcpProblem& pb = *pb_;
   double previous = std::numeric_limits<double>::infinity();
   for (int it = 0; it < kRefinementSteps; ++it) {
     pb.hessianMultiply(dy_, hy_);
@@ -386,6 +392,12 @@ void LcpKkt::direction(const CompositeCone& cones, const Eigen::VectorXd& s, con
     dy_ += cy_;
     dsig_ += csig_;
   }
+  slackDirections(cones, s, z, d, ds, dz);
+}
+
+void LcpKkt::slackDirections(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
+                             const Eigen::VectorXd& d, Eigen::VectorXd& ds, Eigen::VectorXd& dz) {
+  const LcpProblem& pb = *pb_;
   pb.forceRows(dsig_, ds);
   ds = -rF_ - ds;
   dz = -(d + z.cwiseProduct(ds)).cwiseQuotient(s);
@@ -395,11 +407,13 @@ void LcpKkt::direction(const CompositeCone& cones, const Eigen::VectorXd& s, con
 void LcpKkt::keepDirection() {
   keepDy_ = dy_;
   keepDsig_ = dsig_;
+  keepR2_ = r2_;
 }
 
 void LcpKkt::restoreDirection() {
   dy_ = keepDy_;
   dsig_ = keepDsig_;
+  r2_ = keepR2_;
 }
 
 void LcpKkt::step(double alpha) {

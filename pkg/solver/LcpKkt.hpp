@@ -49,8 +49,9 @@ class LcpKkt final : public KktSystem {
   ResidualNorms residuals(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                           double mu) override;
   void direction(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
-                 const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds,
-                 Eigen::VectorXd& dz) override;
+                 const Eigen::VectorXd& d, Eigen::VectorXd& ds, Eigen::VectorXd& dz) override;
+  void refine(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
+              const Eigen::VectorXd& d, double refinementTarget, Eigen::VectorXd& ds, Eigen::VectorXd& dz) override;
   void keepDirection() override;
   void restoreDirection() override;
   void step(double alpha) override;
@@ -65,6 +66,9 @@ class LcpKkt final : public KktSystem {
 
  private:
   void blockInverses(const CompositeCone& cones, const Eigen::VectorXd& d);
+  /// ds, dz from (dy, dsig) and d.
+  void slackDirections(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
+                       const Eigen::VectorXd& d, Eigen::VectorXd& ds, Eigen::VectorXd& dz);
   /// The second-order-cone rows of every block with them: v = scale W^{-2} (x + sign W (lambda \ d)), the
   /// cones' part of the elimination: mv = W^{-2} (r_F - W (lambda \ d)) (scale 1, sign -1) and
   /// dkappa = -W^{-2} (ds + W (lambda \ d)) (scale -1, sign 1).
@@ -114,6 +118,7 @@ class LcpKkt final : public KktSystem {
   Eigen::VectorXd dsig_;    ///< (k) direction
   Eigen::VectorXd keepDy_;  ///< (n) direction before a centrality corrector
   Eigen::VectorXd keepDsig_;  ///< (k)
+  Eigen::VectorXd keepR2_;  ///< (k) its r2
   Eigen::VectorXd bestY_;   ///< (n) unknowns of the best iterate
   Eigen::VectorXd bestSig_; ///< (k)
 };
