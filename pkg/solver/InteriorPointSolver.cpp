@@ -219,7 +219,7 @@ SolverStatus InteriorPointSolver::termination(KktSystem& kkt, const Eigen::Vecto
 // (eq. 54); then Gondzio's centrality correctors, each one more solve, kept only if it lengthens the step.
 // Only the direction taken is refined (the predictor sets sigma and the second-order term, a corrector is
 // judged by its step length: neither needs the accuracy of the step itself; at 26,000 discs refining them
-// too cost 160 instead of N solves for the same iterations). Returns the step to the boundary of the cones.
+// too cost 160 solves instead of 103 for the same 21 iterations). Returns the step to the boundary of the cones.
 double InteriorPointSolver::searchDirection(KktSystem& kkt, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                                             double mu, double refinementTarget) {
   double sigmaMu = 0.5 * mu;  // without the predictor: eq. (48) with gamma = 0.5/m
