@@ -38,17 +38,21 @@ class CholmodSolver final : public LinearSolver {
  public:
   explicit CholmodSolver(Ordering ordering) : ordering_(ordering) {
     cholmod_start(&common_);
-    // Measured on settled disc packings (bench/, one 2-core machine): the simplicial factorisation is 3x
-    // faster than the supernodal one at 1,500 discs (flops/nnz(L) ~ 50), the supernodal one with wider
-    // supernode amalgamation 2x faster at 26,000 (flops/nnz(L) ~ 200). Switch between them at 120.
+    // Measured on stored steps of settled packings (bench/, one 2-core machine, CHOLMOD's OpenMP team kept
+    // out, below), per solve: the supernodal factorisation is as fast as the simplicial one at 1,500 discs
+    // (flops/nnz(L) = 53; its factorisations are faster, its solves slower), 1.5x faster at 4,000 (89) and
+    // 1.65x at 10,000 (117): switch at CHOLMOD's default 40. Supernodes amalgamated up to 16 / 48 / 96 columns
+    // with at most 40 / 20 / 10 % explicit zeros: at 26,000 discs 18-22 % faster per solve than 32 / 96 / 192
+    // with 95 / 40 / 20 % (the factor's zeros cost every triangular solve), 3D 17 % (1,000 spheres) and 30 %
+    // (5,000). (With the OpenMP team the simplicial factorisation had looked 3x faster at 1,500 discs.)
     common_.supernodal = CHOLMOD_AUTO;
-    common_.supernodal_switch = 120;
-    common_.nrelax[0] = 32;
-    common_.nrelax[1] = 96;
-    common_.nrelax[2] = 192;
-    common_.zrelax[0] = 0.95;
-    common_.zrelax[1] = 0.4;
-    common_.zrelax[2] = 0.2;
+    common_.supernodal_switch = 40;
+    common_.nrelax[0] = 16;
+    common_.nrelax[1] = 48;
+    common_.nrelax[2] = 96;
+    common_.zrelax[0] = 0.4;
+    common_.zrelax[1] = 0.2;
+    common_.zrelax[2] = 0.1;
     common_.final_ll = 1;  // keep L L' (no conversion to LDL')
     common_.quick_return_if_not_posdef = 1;
     common_.print = 0;
