@@ -15,10 +15,18 @@ unknowns (mean radii); and the same for gcd at a tighter tolerance (--tight, 1e-
 absolute duality gap does). Both times are of the solve alone, reading and conversion excluded (gcd-solve's
 own figure includes its symbolic analysis). Not a test: its figures go into issue notes. Needs Debian's
 python3-cvxopt.
+
+Like for like, CVXOPT's CHOLMOD runs without the OpenMP team of four threads that CHOLMOD's supernodal
+factorisation starts whatever OMP_NUM_THREADS says (gcd keeps it out of its own factorisations): the script
+sets OMP_THREAD_LIMIT=1 (unless it is set) before CVXOPT is loaded. On two cores that team made CVXOPT's
+26,000-disc solve 120 s instead of 51 s.
 """
+import os
+
+os.environ.setdefault("OMP_THREAD_LIMIT", "1")  # before libgomp is loaded (with CVXOPT's CHOLMOD)
+
 import argparse
 import json
-import os
 import shutil
 import subprocess
 import sys
