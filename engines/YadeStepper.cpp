@@ -478,6 +478,10 @@ void common(const Result& r, bp::dict& d) {
   d["factorizations"] = s.factorizations;
   d["factorizationSeconds"] = s.factorizationSeconds;
   d["solveSeconds"] = s.solveSeconds;
+  d["solves"] = s.solves;
+  d["substitutionSeconds"] = s.substitutionSeconds;
+  d["analyseSeconds"] = s.analyseSeconds;
+  d["symbolicReused"] = s.symbolicReused;
   d["factorNnz"] = s.factorNnz;
   d["potentialContacts"] = r.potentialContacts;
   d["activeContacts"] = r.activeContacts;

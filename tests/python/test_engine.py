@@ -52,6 +52,9 @@ def test_disc_at_rest_on_floor_carries_its_weight(O):
     assert O.bodies[a].state.pos[1] == pytest.approx(0.5, abs=1e-7)
     assert O.bodies[a].state.pos[0] == pytest.approx(0.2, abs=1e-9)
     assert engine.info()["maxOverlap"] < 1e-6
+    d = engine.info()  # the one contact's pattern is the previous step's: its analysis is reused
+    assert d["symbolicReused"] and d["analyseSeconds"] == 0.0
+    assert d["solves"] >= d["iterations"] > 0 and d["substitutionSeconds"] > 0.0
 
 
 def test_kinematic_bodies_push_discs(O):
