@@ -76,7 +76,7 @@ struct StepSettings {
   /// solves for steps solved to the tolerance. Dynamic steps only: in the static limit the gap a sliding
   /// contact opens is nu times the increment's slip, so halving an increment would change the answer, not
   /// refine it. 0: accept AlmostSolved steps as they are. Range [0, 10].
-  int splitAlmostSolved = 2;
+  int splitAlmostSolved = 3;
 };
 
 }  // namespace gcd
