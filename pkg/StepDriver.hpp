@@ -70,18 +70,6 @@ void solveWithContactCheck(const StepSettings& s, Result& result, Assemble assem
 // and each has a lower residual, otherwise it is applied as it was (so this never turns a usable substep into
 // a failure).
 
-/// `info` with the cost (iterations, factorisations, solves, times) of `cost` instead of its own.
-inline SolveInfo withCost(SolveInfo info, const SolveInfo& cost) {
-  info.iterations = cost.iterations;
-  info.factorizations = cost.factorizations;
-  info.solves = cost.solves;
-  info.analyseSeconds = cost.analyseSeconds;
-  info.factorizationSeconds = cost.factorizationSeconds;
-  info.substitutionSeconds = cost.substitutionSeconds;
-  info.solveSeconds = cost.solveSeconds;
-  return info;
-}
-
 inline bool splittable(SolverStatus status) {
   return status == SolverStatus::Stalled || status == SolverStatus::MaxIterations ||
          status == SolverStatus::NumericalError;
@@ -138,20 +126,21 @@ Result splitStep(const Scene& scene, double dt, int maxSplits, int looseLevels, 
   };
   const bool ok = advance(advance, 0.5 * dt, 1) && advance(advance, 0.5 * dt, 1);
   if (first.solve.status == SolverStatus::AlmostSolved && !(ok && lower(0, first.solve.residual))) {
-    first.solve = withCost(first.solve, cost);  // the whole step stands
+    first.solve.setCost(cost);  // the whole step stands
     first.stepSeconds = secondsSince(t0);
     return first;
   }
   out.stepSeconds = secondsSince(t0);
   if (!ok) {  // report the substep that failed (nothing to apply), with the cost of every attempt
-    out.solve = withCost(out.solve, cost);
+    out.solve.setCost(cost);
     out.substeps = static_cast<int>(applied.size());
     return out;
   }
   SolveInfo total;  // status and residuals the worst of the applied substeps
   total.status = SolverStatus::Solved;
   for (const SolveInfo& a : applied) total.accumulate(a);
-  out.solve = withCost(total, cost);
+  total.setCost(cost);
+  out.solve = total;
   out.substeps = static_cast<int>(applied.size());
   out.splitFrom = first.solve.status;
   return out;

@@ -32,6 +32,12 @@ void SolveInfo::accumulateCost(const SolveInfo& later) {
   solveSeconds += later.solveSeconds;
 }
 
+void SolveInfo::setCost(const SolveInfo& total) {
+  iterations = factorizations = solves = 0;
+  analyseSeconds = factorizationSeconds = substitutionSeconds = solveSeconds = 0.0;
+  accumulateCost(total);
+}
+
 void SolveInfo::accumulate(const SolveInfo& later) {
   accumulateCost(later);
   residualHistory = later.residualHistory;

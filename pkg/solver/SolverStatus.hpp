@@ -56,6 +56,9 @@ struct SolveInfo {
   /// Adds only the cost of a later solve (iterations, factorisations, solves, times): an attempt that failed
   /// and was replaced by others (a step split further), whose residual is not part of the answer.
   void accumulateCost(const SolveInfo& later);
+  /// Replaces the cost (the fields accumulateCost adds) by `total`'s, e.g. the cost of every attempt of a
+  /// split step.
+  void setCost(const SolveInfo& total);
 };
 
 }  // namespace gcd
