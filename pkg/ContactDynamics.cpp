@@ -41,17 +41,28 @@ void ContactDynamics::setSettings(const StepSettings& settings) {
 int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& as, StepResult& result, bool add) {
   const StepSettings& s = settings_;
   moved_ = scene;
+  // The pairs that can have met during the step: initial gap within the actual relative displacement.
+  ReachInput swept;
+  swept.discReach.resize(scene.discs.size());
+  swept.wallReach.resize(scene.walls.size());
+  swept.reachFactor = 1.0;
+  swept.absoluteReach = swept.minGap = 0.0;
   for (size_t i = 0; i < scene.discs.size(); ++i) {
     const std::array<double, 3> dx = discDisplacement(as, static_cast<int>(i), solvedUnknowns(as));
-    moved_.discs[i].pos += Vec2(dx[0], dx[1]);
+    swept.discReach[i] = Vec2(dx[0], dx[1]);
+    moved_.discs[i].pos += swept.discReach[i];
   }
-  for (size_t w = 0; w < scene.walls.size(); ++w)
-    moved_.walls[w].point += wallDisplacement(scene, as, static_cast<int>(w), solvedUnknowns(as));
+  for (size_t w = 0; w < scene.walls.size(); ++w) {
+    swept.wallReach[w] = wallDisplacement(scene, as, static_cast<int>(w), solvedUnknowns(as));
+    moved_.walls[w].point += swept.wallReach[w];
+  }
   ReachInput touching;
   touching.discReach.assign(scene.discs.size(), Vec2::Zero());
   touching.wallReach.assign(scene.walls.size(), Vec2::Zero());
   touching.reachFactor = touching.absoluteReach = touching.minGap = 0.0;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
+  checker_.find(scene, swept, s.contacts.triangulation, candidates_);
+  appendSweptOverlaps(candidates_, scene.discs, swept.discReach, overlaps_);
   const double L = as.lengthScale;
   double maxOverlap = 0.0;
   const int added = appendMissedContacts(contacts_, overlaps_, scene.discs, scene.walls, s.contacts.verifyOverlap * L,

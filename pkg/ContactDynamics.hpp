@@ -63,7 +63,8 @@ class ContactDynamics {
   PotentialContactFinder finder_;
   PotentialContactFinder checker_;          ///< overlaps of the moved scene (a posteriori check)
   std::vector<PotentialContact> contacts_;
-  std::vector<PotentialContact> overlaps_;
+  std::vector<PotentialContact> overlaps_;    ///< pairs that overlap at the end of the step, or on the way
+  std::vector<PotentialContact> candidates_;  ///< pairs that can meet during the step (the check)
   std::vector<long> keys_;
   Scene moved_;
   ConicProblem conic_;      ///< the step's program in the displacement form, or

@@ -31,17 +31,28 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
                                       bool add) {
   const StepSettings& s = settings_;
   moved_ = scene;
+  // The pairs that can have met during the step: initial gap within the actual relative displacement.
+  SphereReach swept;
+  swept.sphereReach.resize(scene.spheres.size());
+  swept.wallReach.resize(scene.walls.size());
+  swept.reachFactor = 1.0;
+  swept.absoluteReach = swept.minGap = 0.0;
   for (size_t i = 0; i < scene.spheres.size(); ++i) {
     const std::array<double, 6> d = sphereDisplacement(as, static_cast<int>(i), unknowns(as));
-    moved_.spheres[i].pos += Vec3(d[0], d[1], d[2]);
+    swept.sphereReach[i] = Vec3(d[0], d[1], d[2]);
+    moved_.spheres[i].pos += swept.sphereReach[i];
   }
-  for (size_t w = 0; w < scene.walls.size(); ++w)
-    moved_.walls[w].point += planeDisplacement(scene, as, static_cast<int>(w), unknowns(as));
+  for (size_t w = 0; w < scene.walls.size(); ++w) {
+    swept.wallReach[w] = planeDisplacement(scene, as, static_cast<int>(w), unknowns(as));
+    moved_.walls[w].point += swept.wallReach[w];
+  }
   SphereReach touching;
   touching.sphereReach.assign(scene.spheres.size(), Vec3::Zero());
   touching.wallReach.assign(scene.walls.size(), Vec3::Zero());
   touching.reachFactor = touching.absoluteReach = touching.minGap = 0.0;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
+  checker_.find(scene, swept, s.contacts.triangulation, candidates_);
+  appendSweptOverlaps(candidates_, scene.spheres, swept.sphereReach, overlaps_);
   const double L = as.lengthScale;
   double maxOverlap = 0.0;
   const int added = appendMissedContacts(contacts_, overlaps_, scene.spheres, scene.walls, s.contacts.verifyOverlap * L,

@@ -57,7 +57,8 @@ class SphereDynamics {
   SphereContactFinder finder_;
   SphereContactFinder checker_;  ///< overlaps of the moved scene (a posteriori check)
   std::vector<SphereContact> contacts_;
-  std::vector<SphereContact> overlaps_;
+  std::vector<SphereContact> overlaps_;    ///< pairs that overlap at the end of the step, or on the way
+  std::vector<SphereContact> candidates_;  ///< pairs that can meet during the step (the check)
   std::vector<long> keys_;
   SphereScene moved_;
   ConicProblem problem_;

@@ -57,7 +57,9 @@ struct SphereStepResult {
   int substeps = 1;                           ///< 1, or the number of substeps the step was split into
   SolverStatus splitFrom = SolverStatus::Solved;  ///< when substeps > 1: the status that made it split
   int addedContacts = 0;                      ///< pairs the criterion missed, added by the a posteriori check
-  double maxOverlap = 0.0;                    ///< largest overlap of the new configuration, in mean radii
+  /// Largest overlap of the new configuration or on the way to it (a pair passing through another), in mean
+  /// radii.
+  double maxOverlap = 0.0;
   double flowRuleResidual = 0.0;              ///< the sliding rule checked per contact, as StepResult's
   double penetration = 0.0;
   double coneResidual = 0.0;

@@ -67,7 +67,9 @@ struct StepResult {
   SolverStatus splitFrom = SolverStatus::Solved;
   int addedContacts = 0;                ///< pairs the criterion missed that overlapped after the solve, added
                                         ///< before solving again (ContactSettings::verifyRounds)
-  double maxOverlap = 0.0;              ///< largest overlap of the new configuration, in mean radii
+  /// Largest overlap of the new configuration or on the way to it (a pair passing through another), in mean
+  /// radii.
+  double maxOverlap = 0.0;
   /// The sliding rule checked contact by contact on the step's answer (docs/formulation.md, "Checking a
   /// step"), nu = min(dilation, mu) (mu when associated), gap' = g0 - closing the gap after the step:
   /// flowRuleResidual, in mean radii weighted by the forces relative to the largest normal force p_max, the

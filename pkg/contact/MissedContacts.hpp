@@ -1,5 +1,6 @@
 // The a-posteriori contact check (ContactSettings::verifyRounds), 2D and 3D alike: pairs that overlap in the
-// configuration a solve produced but were not potential contacts.
+// configuration a solve produced, or passed through each other on the way there, but were not potential
+// contacts.
 #pragma once
 
 #include "contact/GrainGeometry.hpp"
@@ -32,6 +33,32 @@ int appendMissedContacts(std::vector<Contact>& contacts, const std::vector<Conta
     ++added;
   }
   return added;
+}
+
+/// Appends to `out` every grain-grain pair of `candidates` (pairs of the initial configuration whose gap is
+/// at most their relative displacement, the only ones that can meet during the step) that overlaps on the way:
+/// the grains move along straight lines by `displacement` (the theta-method's increment), so the centres'
+/// distance |a + t b| (a the initial separation, b the relative displacement) is smallest at
+/// t* = clamp(-a.b / b.b, 0, 1). A pair is appended, gap = -(the largest overlap), when it comes closest
+/// before the end (t* < 1: at the end the moved configuration's own search sees it) and overlaps there: a pair
+/// that tunnels through another within one step and ends apart. Grain-wall pairs are closest at an end point.
+template <class Contact, class Grain, class Vec>
+void appendSweptOverlaps(const std::vector<Contact>& candidates, const std::vector<Grain>& grains,
+                         const std::vector<Vec>& displacement, std::vector<Contact>& out) {
+  for (const Contact& c : candidates) {
+    if (c.wall >= 0 || c.j < 0) continue;
+    const Vec a = grains[c.j].pos - grains[c.i].pos;
+    const Vec b = displacement[c.j] - displacement[c.i];
+    const double bb = b.squaredNorm();
+    if (!(bb > 0.0)) continue;
+    const double t = std::clamp(-a.dot(b) / bb, 0.0, 1.0);
+    if (t >= 1.0) continue;
+    const double overlap = grains[c.i].radius + grains[c.j].radius - (a + t * b).norm();
+    if (overlap <= 0.0) continue;
+    Contact swept = c;
+    swept.gap = -overlap;
+    out.push_back(swept);
+  }
 }
 
 }  // namespace gcd

@@ -55,10 +55,13 @@ struct ContactSettings {
   TriangulationKind triangulation = TriangulationKind::Regular;
   EdgePolicy edges = EdgePolicy::Auto;
   /// A posteriori check: after a solve the moved scene is searched for overlapping pairs (a triangulation
-  /// of the new centres, and every disc against every wall); a pair overlapping by more than verifyOverlap
-  /// mean radii that is not a potential contact is added and the step solved again, at most verifyRounds
-  /// times (0: no re-solve; the largest overlap is still reported). The criterion above is a heuristic;
-  /// this makes a missed pair cost one more solve instead of a penetration. Ranges >= 0.
+  /// of the new centres, and every disc against every wall), and the initial one for pairs that overlapped on
+  /// the way (grains move along straight lines over a step: a pair whose gap is within its relative
+  /// displacement and whose centres came closer than the sum of the radii before the end, e.g. a fast grain
+  /// passing through another); a pair overlapping by more than verifyOverlap mean radii that is not a
+  /// potential contact is added and the step solved again, at most verifyRounds times (0: no re-solve; the
+  /// largest overlap is still reported). The criterion above is a heuristic; this makes a missed pair cost
+  /// one more solve instead of a penetration. Ranges >= 0.
   int verifyRounds = 3;
   double verifyOverlap = 1e-4;
 };

@@ -11,14 +11,17 @@ SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
                   ("max_iterations", "maxIterations", int),
                   ("tangential_compliance", "tangentialCompliance", float),
                   ("rolling_resistance", "rollingResistance", float),
-                  ("split_almost_solved", "splitAlmostSolved", int))
+                  ("split_almost_solved", "splitAlmostSolved", int),
+                  ("reach_factor", "reachFactor", float),
+                  ("absolute_reach", "absoluteReach", float),
+                  ("export_problem", "exportProblem", str))
 
 
 def addSolverArguments(parser):
     """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance, --rolling-resistance,
-    --split-almost-solved (default: the engine's; --tangential-compliance 0 is the rigid rule; --rolling-resistance
-    ETA replaces the materials' rolling resistance; --split-almost-solved 0 accepts almost solved steps as they
-    are)."""
+    --split-almost-solved, --reach-factor, --absolute-reach, --export-problem (default: the engine's; --tangential-compliance 0 is the rigid rule;
+    --rolling-resistance ETA replaces the materials' rolling resistance; --split-almost-solved 0 accepts almost
+    solved steps as they are; --export-problem DIR writes every solve's program there, for gcd-solve)."""
     for dest, attribute, kind in SOLVER_OPTIONS:
         parser.add_argument("--" + dest.replace("_", "-"), type=kind, default=None,
                             help="engine %s (default: gcd's)" % attribute)

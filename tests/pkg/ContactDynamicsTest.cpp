@@ -317,12 +317,7 @@ TEST(ContactDynamics, MissedPairsAreFoundAfterTheSolveAndAdded) {
   scene.discs[0].vel = Vec2(2.0, 0.0);
   scene.discs[2].vel = Vec2(0.0, -2.0);
   scene.walls.push_back(makeWall(10, Vec2(0, 0), Vec2(0, 1)));
-  StepSettings s;
-  s.dt = 0.1;
-  s.model = ContactModel::Frictionless;
-  s.contacts.reachFactor = s.contacts.absoluteReach = s.contacts.minGap = 0.0;
-  s.solver.tolerance = 1e-10;
-  s.contacts.verifyRounds = 0;
+  StepSettings s = blindStep(0.1);
   const StepResult blind = ContactDynamics(s).step(scene);
   ASSERT_TRUE(blind.solved());
   EXPECT_EQ(blind.addedContacts, 0);
@@ -336,6 +331,32 @@ TEST(ContactDynamics, MissedPairsAreFoundAfterTheSolveAndAdded) {
   EXPECT_NEAR(m * (r.discs[0].vel.x() + r.discs[1].vel.x()), m * 2.0, 1e-8);  // momentum of the pair
   EXPECT_GT(r.discs[1].vel.x(), 0.5);                                           // the struck disc moves
   EXPECT_GT(r.discs[2].pos.y(), 0.5 - 1e-8);                                    // stopped by the floor
+}
+
+
+// The check also sees pairs that pass through each other within the step and end apart (the grains move
+// along straight lines over a step): a disc flying at a resting one fast enough to come out on the other side
+// is stopped against it once the pair is added: the head-on collision (theta = 1, perfectly inelastic) ends
+// with the pair touching, displacements (3.0 +- 0.05) / 2 (the gap 0.05 closes), momentum conserved. Without
+// the re-solve the pass is reported as an overlap of the way (2 mean radii: the centres met).
+TEST(ContactDynamics, PairsThatPassThroughEachOtherWithinTheStepAreAdded) {
+  Scene scene;
+  scene.discs.push_back(makeDisc(0, Vec2(0.0, 5.0), 0.5, 1.0));
+  scene.discs.push_back(makeDisc(1, Vec2(1.05, 5.0), 0.5, 1.0));
+  scene.discs[0].vel = Vec2(30.0, 0.0);  // 3.0 over the step: ends 1.95 beyond the centre of disc 1
+  StepSettings s = blindStep(0.1);
+  const StepResult blind = ContactDynamics(s).step(scene);
+  ASSERT_TRUE(blind.solved());
+  EXPECT_NEAR(blind.discs[0].pos.x(), 3.0, 1e-8);  // through disc 1, and apart at the end
+  EXPECT_NEAR(blind.maxOverlap, 2.0, 1e-8);
+  s.contacts.verifyRounds = 3;
+  const StepResult r = ContactDynamics(s).step(scene);
+  ASSERT_TRUE(r.solved());
+  EXPECT_EQ(r.addedContacts, 1);
+  EXPECT_LT(r.maxOverlap, 1e-6);
+  EXPECT_NEAR(r.discs[1].pos.x() - r.discs[0].pos.x(), 1.0, 1e-6);  // touching, disc 0 still behind
+  EXPECT_NEAR(r.discs[0].vel.x(), 15.25, 1e-6);
+  EXPECT_NEAR(r.discs[1].vel.x(), 14.75, 1e-6);
 }
 
 }  // namespace

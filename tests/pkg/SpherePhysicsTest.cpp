@@ -526,5 +526,30 @@ TEST(SpherePhysics, BadInputNamesTheSphereAndTheRange) {
   expectMentions(errorOf(ok, nonAssociated), {"dilation", "[0, inf)"});
 }
 
+
+// The a posteriori check in 3D, for a pair that passes through each other within the step and ends apart: a
+// sphere flying at a resting one fast enough to come out on the other side is stopped against it once the
+// pair is added (theta = 1: the pair ends touching, displacements (3.0 +- 0.05) / 2 along the line of centres).
+TEST(SpherePhysics, PairsThatPassThroughEachOtherWithinTheStepAreAdded) {
+  SphereScene scene;
+  const Vec3 dir = Vec3(1.0, 2.0, 2.0) / 3.0;
+  scene.spheres.push_back(makeSphere(1, Vec3::Zero(), 0.5));
+  scene.spheres.push_back(makeSphere(2, 1.05 * dir, 0.5));
+  scene.spheres[0].vel = 30.0 * dir;
+  StepSettings s = blindStep(0.1);
+  const SphereStepResult blind = SphereDynamics(s).step(scene);
+  ASSERT_TRUE(blind.solved());
+  EXPECT_NEAR((blind.spheres[0].pos - 3.0 * dir).norm(), 0.0, 1e-8);
+  EXPECT_NEAR(blind.maxOverlap, 2.0, 1e-8);  // the centres met on the way
+  s.contacts.verifyRounds = 3;
+  const SphereStepResult r = SphereDynamics(s).step(scene);
+  ASSERT_TRUE(r.solved());
+  EXPECT_EQ(r.addedContacts, 1);
+  EXPECT_LT(r.maxOverlap, 1e-6);
+  EXPECT_NEAR((r.spheres[1].pos - r.spheres[0].pos).norm(), 1.0, 1e-6);  // touching, sphere 1 still behind
+  EXPECT_NEAR((r.spheres[0].vel - 15.25 * dir).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((r.spheres[1].vel - 14.75 * dir).norm(), 0.0, 1e-6);
+}
+
 }  // namespace
 }  // namespace gcd::test

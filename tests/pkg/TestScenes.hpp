@@ -57,6 +57,18 @@ inline Scene randomPacking(int n, std::uint64_t seed, double speed, double frict
   return scene;
 }
 
+/// A frictionless dynamic step of `dt` whose gap criterion keeps no pair at all and whose a posteriori check
+/// is off (verifyRounds = 0), solved to 1e-10: the tests of that check turn it on.
+inline StepSettings blindStep(double dt) {
+  StepSettings s;
+  s.dt = dt;
+  s.model = ContactModel::Frictionless;
+  s.contacts.reachFactor = s.contacts.absoluteReach = s.contacts.minGap = 0.0;
+  s.solver.tolerance = 1e-10;
+  s.contacts.verifyRounds = 0;
+  return s;
+}
+
 /// The dynamic step of the random packings (dt = 0.08 s, gravity), with dilation nu (negative: associated).
 inline StepSettings packingStep(double nu = -1.0) {
   StepSettings s;
