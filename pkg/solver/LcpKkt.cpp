@@ -8,6 +8,20 @@ namespace gcd {
 LcpKkt::LcpKkt(const SolverSettings& settings)
     : settings_(settings), linear_(settings.dense ? makeDenseSolver() : makeKluSolver()) {}
 
+// KLU for small, sparse 2D systems; UMFPACK with METIS for the 3D ones (cones), large 2D ones and dense 2D
+// ones, whose fill KLU's left-looking, BLAS-free factorisation handles several times slower. Measured per
+// factorisation (gcd-solve --ordering amd / metis on stored steps, nu = 0), KLU / UMFPACK: 3,000 spheres
+// 9.2 / 0.67 s; settled 2D deposits of 26,000 discs 1.38 / 0.45 s, 10,000 0.23 / 0.15 s, 5,000 0.056 / 0.074 s,
+// 1,500 (0.74 contacts per unknown) 5.7 / 28 ms; the 1,500-disc column at 100 steps (1.0-1.5 potential
+// contacts per unknown) 4.6-11 / 22-35 ms; at 25 steps, where the potential contacts of grains moving
+// several radii a step reach 2.6 / 4.2 / 6.2 / 8.4 / 12 per unknown: 87 / 101, 142 / 103, 305 / 173,
+// 345 / 214, 579 / 298 ms.
+bool LcpKkt::usesUmfpack(const LcpProblem& problem, Ordering ordering) {
+  if (ordering != Ordering::Auto) return ordering != Ordering::Amd;
+  return problem.hasCones() || problem.n >= kUmfpackUnknowns ||
+         static_cast<double>(problem.blocks()) >= kUmfpackContactsPerUnknown * problem.n;
+}
+
 void LcpKkt::bind(const LcpProblem& problem, Eigen::VectorXd& y, Eigen::VectorXd& sigma) {
   pb_ = &problem;
   y_ = &y;
@@ -15,15 +29,8 @@ void LcpKkt::bind(const LcpProblem& problem, Eigen::VectorXd& y, Eigen::VectorXd
   groupKind_.clear();
   groupStart_.assign(1, 0);
   coneGroup_.assign(problem.blocks(), -1);
-  // The LU: KLU for small 2D systems, UMFPACK with METIS for the 3D ones (cones) and large 2D ones, whose fill
-  // KLU's left-looking, BLAS-free factorisation handles several times slower (gcd-bench nu = 0, per
-  // factorisation: 3,000 spheres 9.2 s against 0.67 s; 26,000 discs 1.38 s against 0.45 s; 10,000 discs
-  // 0.23 / 0.15 s; 5,000 discs 0.056 / 0.074 s, where KLU still wins). SolverSettings::ordering Amd / Metis /
-  // NestedDissection choose KLU / UMFPACK-METIS / UMFPACK-METIS instead.
   if (!settings_.dense) {
-    const Ordering o = settings_.ordering;
-    const bool umfpack =
-        o == Ordering::Auto ? problem.hasCones() || problem.n >= kUmfpackUnknowns : o != Ordering::Amd;
+    const bool umfpack = usesUmfpack(problem, settings_.ordering);
     if (umfpack != umfpack_) {
       linear_ = umfpack ? makeUmfpackSolver(true) : makeKluSolver();
       umfpack_ = umfpack;

@@ -14,8 +14,8 @@
 // rank-one terms with positive weights as orthant rows, so the inverse below applies unchanged. Its regularised inverse
 // (W + rho I)^{-1} is formed block by block (Cauchy-Binet determinants and minors: a sliding contact's W is
 // rank-one dominated and a e - b c would cancel to noise), and K = H + sum_b B_b' (W_b + rho I)^{-1} B_b is
-// factorised by a sparse LU (KLU for small 2D problems, UMFPACK with METIS with cones or from kUmfpackUnknowns
-// on, or dense for tests), refined against the unregularised W.
+// factorised by a sparse LU (KLU for small, sparse 2D problems, UMFPACK with METIS with cones, from
+// kUmfpackUnknowns or kUmfpackContactsPerUnknown on, or dense for tests), refined against the unregularised W.
 #pragma once
 
 #include "solver/KktSystem.hpp"
@@ -33,6 +33,11 @@ class LcpKkt final : public KktSystem {
  public:
   /// From this many unknowns on, a 2D force form is factorised by UMFPACK with METIS instead of KLU.
   static constexpr int kUmfpackUnknowns = 20000;
+  /// ... and from this many contacts (blocks) per unknown on: the fill of a dense contact graph.
+  static constexpr double kUmfpackContactsPerUnknown = 3.0;
+  /// Whether `problem` is factorised by UMFPACK with METIS (else KLU): Ordering::Auto, the rule above;
+  /// Amd: KLU; Metis, NestedDissection: UMFPACK.
+  static bool usesUmfpack(const LcpProblem& problem, Ordering ordering);
 
   explicit LcpKkt(const SolverSettings& settings);
 

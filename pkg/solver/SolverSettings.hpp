@@ -4,8 +4,9 @@
 namespace gcd {
 
 /// Fill-reducing ordering of the sparse Cholesky factorisation (CHOLMOD). The force form's LU follows it:
-/// Auto = KLU (AMD) for 2D problems below 20,000 unknowns and UMFPACK with METIS with cones (3D) or above,
-/// Amd = KLU, Metis / NestedDissection = UMFPACK with METIS.
+/// Auto = KLU (AMD) for 2D problems below 20,000 unknowns with fewer than 3 contacts per unknown, UMFPACK with
+/// METIS with cones (3D), above or denser (LcpKkt::usesUmfpack); Amd = KLU, Metis / NestedDissection = UMFPACK
+/// with METIS.
 enum class Ordering {
   Auto,              ///< AMD below 30,000 unknowns; AMD and METIS above, the one with less fill kept
   Amd,               ///< approximate minimum degree

@@ -12,6 +12,7 @@ SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
                   ("tangential_compliance", "tangentialCompliance", float),
                   ("rolling_resistance", "rollingResistance", float),
                   ("split_almost_solved", "splitAlmostSolved", int),
+                  ("centrality_correctors", "centralityCorrectors", int),
                   ("reach_factor", "reachFactor", float),
                   ("absolute_reach", "absoluteReach", float),
                   ("export_problem", "exportProblem", str))
@@ -19,7 +20,7 @@ SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
 
 def addSolverArguments(parser):
     """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance, --rolling-resistance,
-    --split-almost-solved, --reach-factor, --absolute-reach, --export-problem (default: the engine's; --tangential-compliance 0 is the rigid rule;
+    --split-almost-solved, --centrality-correctors, --reach-factor, --absolute-reach, --export-problem (default: the engine's; --tangential-compliance 0 is the rigid rule;
     --rolling-resistance ETA replaces the materials' rolling resistance; --split-almost-solved 0 accepts almost
     solved steps as they are; --export-problem DIR writes every solve's program there, for gcd-solve)."""
     for dest, attribute, kind in SOLVER_OPTIONS:

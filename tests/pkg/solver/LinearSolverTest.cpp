@@ -1,6 +1,7 @@
 // The sparse factorisations behind the interior-point loop against a dense reference: CHOLMOD on a
 // symmetric positive definite matrix (upper triangle), KLU and UMFPACK on an unsymmetric one with a
 // symmetric pattern (the LCP's K), including KLU's refactorisation with new values on the same pattern.
+#include "solver/LcpKkt.hpp"
 #include "solver/LinearSolver.hpp"
 
 #include <Eigen/Dense>
@@ -112,6 +113,35 @@ TEST(LinearSolver, CholmodSupernodalFactorisationStartsNoThreads) {
       if (i != j) r[j] += values[e] * x[i];
     }
   EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-12);
+}
+
+// Which LU factorises a force form (LcpKkt::usesUmfpack): KLU for a small, sparse 2D system; UMFPACK with
+// METIS with a second-order cone, from kUmfpackUnknowns unknowns, or from kUmfpackContactsPerUnknown
+// contacts per unknown (the dense contact graphs of large steps); an explicit ordering decides alone.
+TEST(LinearSolver, ForceFormLuFollowsSizeDensityAndCones) {
+  const auto problem = [](int n, int blocks, bool cone) {
+    LcpProblem pb;
+    pb.reset(n);
+    const int dof[] = {0};
+    const double one[] = {1.0}, zero[] = {0.0};
+    for (int b = 0; b < blocks; ++b) pb.addBlock(dof, 1, one, zero, 1, one, one, 1);
+    if (cone) {
+      const int dofs3[] = {0};
+      const double b3[] = {1.0, 0.0, 0.0}, c3[] = {0.0, 0.0, 0.0};
+      const double phi[] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+      pb.addBlock(dofs3, 1, b3, c3, 3, phi, phi, 3, {3});
+    }
+    return pb;
+  };
+  const int n = 10, dense = static_cast<int>(LcpKkt::kUmfpackContactsPerUnknown * n);
+  EXPECT_FALSE(LcpKkt::usesUmfpack(problem(n, dense - 1, false), Ordering::Auto));
+  EXPECT_TRUE(LcpKkt::usesUmfpack(problem(n, dense, false), Ordering::Auto));
+  EXPECT_TRUE(LcpKkt::usesUmfpack(problem(n, 1, true), Ordering::Auto));
+  EXPECT_FALSE(LcpKkt::usesUmfpack(problem(LcpKkt::kUmfpackUnknowns - 1, 1, false), Ordering::Auto));
+  EXPECT_TRUE(LcpKkt::usesUmfpack(problem(LcpKkt::kUmfpackUnknowns, 1, false), Ordering::Auto));
+  EXPECT_FALSE(LcpKkt::usesUmfpack(problem(n, dense, true), Ordering::Amd));
+  EXPECT_TRUE(LcpKkt::usesUmfpack(problem(n, 1, false), Ordering::Metis));
+  EXPECT_TRUE(LcpKkt::usesUmfpack(problem(n, 1, false), Ordering::NestedDissection));
 }
 
 TEST(LinearSolver, KluAndUmfpackSolveUnsymmetricAndRefactor) {
