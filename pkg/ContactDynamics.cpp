@@ -61,9 +61,11 @@ int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& a
   touching.wallReach.assign(scene.walls.size(), Vec2::Zero());
   touching.reachFactor = touching.absoluteReach = touching.minGap = 0.0;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
-  checker_.find(scene, swept, s.contacts.triangulation, candidates_);
-  appendSweptOverlaps(candidates_, scene.discs, swept.discReach, overlaps_);
   const double L = as.lengthScale;
+  if (mayMeetOutsideProgram(swept.discReach, s.contacts.minGap * meanRadius(scene))) {
+    checker_.find(scene, swept, s.contacts.triangulation, candidates_);
+    appendSweptOverlaps(candidates_, scene.discs, swept.discReach, overlaps_);
+  }
   double maxOverlap = 0.0;
   const int added = appendMissedContacts(contacts_, overlaps_, scene.discs, scene.walls, s.contacts.verifyOverlap * L,
                                          add, keys_, maxOverlap);

@@ -51,8 +51,10 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
   touching.wallReach.assign(scene.walls.size(), Vec3::Zero());
   touching.reachFactor = touching.absoluteReach = touching.minGap = 0.0;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
-  checker_.find(scene, swept, s.contacts.triangulation, candidates_);
-  appendSweptOverlaps(candidates_, scene.spheres, swept.sphereReach, overlaps_);
+  if (mayMeetOutsideProgram(swept.sphereReach, s.contacts.minGap * meanRadius(scene))) {
+    checker_.find(scene, swept, s.contacts.triangulation, candidates_);
+    appendSweptOverlaps(candidates_, scene.spheres, swept.sphereReach, overlaps_);
+  }
   const double L = as.lengthScale;
   double maxOverlap = 0.0;
   const int added = appendMissedContacts(contacts_, overlaps_, scene.spheres, scene.walls, s.contacts.verifyOverlap * L,

@@ -35,6 +35,17 @@ int appendMissedContacts(std::vector<Contact>& contacts, const std::vector<Conta
   return added;
 }
 
+/// False when no pair outside the program can have met during the step: every pair that is not a potential
+/// contact has an initial gap above minGap rMean (`minGapLength`, the criterion's floor), and a pair can meet
+/// only if its gap is within its relative displacement, at most twice the largest `displacement`. Then the
+/// search of appendSweptOverlaps' candidates can be skipped (a settled or quasi-static packing).
+template <class Vec>
+bool mayMeetOutsideProgram(const std::vector<Vec>& displacement, double minGapLength) {
+  double largest = 0.0;
+  for (const Vec& d : displacement) largest = std::max(largest, d.norm());
+  return 2.0 * largest >= minGapLength;
+}
+
 /// Appends to `out` every grain-grain pair of `candidates` (pairs of the initial configuration whose gap is
 /// at most their relative displacement, the only ones that can meet during the step) that overlaps on the way:
 /// the grains move along straight lines by `displacement` (the theta-method's increment), so the centres'

@@ -2,6 +2,7 @@
 #include "TestScenes.hpp"
 
 #include "assembly/StepAssembler.hpp"
+#include "contact/MissedContacts.hpp"
 #include "contact/PotentialContacts.hpp"
 
 #include <gtest/gtest.h>
@@ -93,6 +94,17 @@ TEST(PotentialContacts, TinyAndCollinearScenesUseBruteForce) {
   PotentialContactFinder finder;
   finder.find(scene, stepReach(scene, s), TriangulationKind::Regular, found);
   EXPECT_EQ(found.size(), 4u);  // the four touching neighbours
+}
+
+
+// The check of pairs met on the way is skipped only when no pair outside the program can have met: every such
+// pair starts more than minGap rMean apart, and a pair closes at most twice the largest displacement.
+TEST(MissedContacts, PairsOutsideTheProgramCanMeetOnlyBeyondHalfTheGapFloor) {
+  const std::vector<Vec2> small = {Vec2(0.0, 0.0), Vec2(0.03, -0.04)};  // largest 0.05
+  EXPECT_FALSE(mayMeetOutsideProgram(small, 0.1 + 1e-12));
+  EXPECT_TRUE(mayMeetOutsideProgram(small, 0.1));
+  EXPECT_TRUE(mayMeetOutsideProgram(small, 0.0));
+  EXPECT_FALSE(mayMeetOutsideProgram(std::vector<Vec2>{}, 0.1));
 }
 
 }  // namespace
