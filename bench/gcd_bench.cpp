@@ -16,6 +16,7 @@
 //            --dt SECONDS (instead of 0.04 sqrt(h/g), which grows with the box: the same dt at every size
 //            separates the effect of size from that of a longer step),
 //            --export DIR (writes the program of every solve to DIR/bench-N.json, -stepK with --steps, docs/problem-format.md)
+#include "OrderingOption.hpp"
 #include "ContactDynamics.hpp"
 #include "SphereDynamics.hpp"
 #include "StepCheck.hpp"
@@ -28,6 +29,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -85,15 +87,12 @@ Options parse(int argc, char** argv) {
         std::exit(2);
       }
     } else if (arg == "--ordering") {
-      const std::string v = value();
-      if (v == "auto") o.ordering = gcd::Ordering::Auto;
-      else if (v == "amd") o.ordering = gcd::Ordering::Amd;
-      else if (v == "metis") o.ordering = gcd::Ordering::Metis;
-      else if (v == "nesdis") o.ordering = gcd::Ordering::NestedDissection;
-      else {
+      const std::optional<gcd::Ordering> ordering = gcd::bench::parseOrdering(value());
+      if (!ordering) {
         std::fprintf(stderr, "gcd-bench: --ordering must be auto, amd, metis or nesdis\n");
         std::exit(2);
       }
+      o.ordering = *ordering;
     } else if (arg == "--dt") {
       o.dt = std::atof(value().c_str());
       if (!(o.dt > 0)) {
@@ -115,16 +114,6 @@ Options parse(int argc, char** argv) {
       std::exit(2);
     }
   return o;
-}
-
-const char* orderingName(gcd::Ordering o) {
-  switch (o) {
-    case gcd::Ordering::Auto: return "auto";
-    case gcd::Ordering::Amd: return "amd";
-    case gcd::Ordering::Metis: return "metis";
-    case gcd::Ordering::NestedDissection: return "nesdis";
-  }
-  return "?";
 }
 
 // The step's optimality conditions checked from the scene and the reported forces alone (StepCheck.hpp):
@@ -179,7 +168,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
       perFactor > 0 ? r.stepSeconds / perFactor : 0.0, r.solve.residual, r.nonEdgePairs,
-      opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", orderingName(opt.ordering),
+      opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", gcd::bench::orderingName(opt.ordering),
       porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
       r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), jsonNumber(kkt.equilibrium).c_str(),
       jsonNumber(kkt.cone).c_str(), jsonNumber(kkt.penetration).c_str(), jsonNumber(kkt.complementarity).c_str(),

@@ -2,13 +2,15 @@
 // one JSON line: status, iterations, objective, residual, seconds, factorizations, factorization_seconds,
 // stalled, solves, substitution_seconds, analyse_seconds, factor_nnz (of the last factorisation: L, or L + U).
 //
-//   gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] [--write-solution OUT.json] [--history]
+//   gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] [--write-solution OUT.json]
+//             [--history]
 //
 // --ordering replaces the file's fill-reducing ordering, and with it the force form's LU (amd: KLU; metis,
 // nesdis: UMFPACK with METIS; auto: the solver's own rule);
 // --tolerance replaces the file's tolerance (and raises its acceptable tolerance to at least T);
 // --history adds the residual at the start of every iteration; exit status 0 when the problem was read
 // and solved or not (the status says which), 2 for bad usage or a bad file.
+#include "OrderingOption.hpp"
 #include "InputError.hpp"
 #include "solver/ProblemIO.hpp"
 
@@ -16,13 +18,15 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 namespace {
 
 [[noreturn]] void usage() {
-  std::fprintf(stderr, "usage: gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] [--write-solution OUT.json] "
-               "[--history]\n");
+  std::fprintf(stderr,
+               "usage: gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] "
+               "[--write-solution OUT.json] [--history]\n");
   std::exit(2);
 }
 
@@ -32,8 +36,7 @@ int main(int argc, char** argv) {
   std::string file, solutionPath;
   double tolerance = -1.0;
   bool history = false;
-  bool setOrdering = false;
-  gcd::Ordering ordering = gcd::Ordering::Auto;
+  std::optional<gcd::Ordering> ordering;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--tolerance" && a + 1 < argc) {
@@ -43,13 +46,8 @@ int main(int argc, char** argv) {
     } else if (arg == "--write-solution" && a + 1 < argc) {
       solutionPath = argv[++a];
     } else if (arg == "--ordering" && a + 1 < argc) {
-      const std::string v = argv[++a];
-      if (v == "auto") ordering = gcd::Ordering::Auto;
-      else if (v == "amd") ordering = gcd::Ordering::Amd;
-      else if (v == "metis") ordering = gcd::Ordering::Metis;
-      else if (v == "nesdis") ordering = gcd::Ordering::NestedDissection;
-      else usage();
-      setOrdering = true;
+      ordering = gcd::bench::parseOrdering(argv[++a]);
+      if (!ordering) usage();
     } else if (arg == "--history") {
       history = true;
     } else if (!arg.empty() && arg[0] != '-' && file.empty()) {
@@ -65,7 +63,7 @@ int main(int argc, char** argv) {
       stored.settings.tolerance = tolerance;
       stored.settings.acceptableTolerance = std::max(stored.settings.acceptableTolerance, tolerance);
     }
-    if (setOrdering) stored.settings.ordering = ordering;
+    if (ordering) stored.settings.ordering = *ordering;
     const auto t0 = std::chrono::steady_clock::now();
     const gcd::StoredSolve out = gcd::solveStored(stored);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

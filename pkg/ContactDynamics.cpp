@@ -61,8 +61,8 @@ int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& a
   touching.wallReach.assign(scene.walls.size(), Vec2::Zero());
   touching.reachFactor = touching.absoluteReach = touching.minGap = 0.0;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
-  const double L = as.lengthScale;
-  if (mayMeetOutsideProgram(swept.discReach, s.contacts.minGap * meanRadius(scene))) {
+  const double L = as.lengthScale;  // the mean radius: the criterion's unit
+  if (mayMeetOutsideProgram(swept.discReach, s.contacts.minGap * L)) {
     checker_.find(scene, swept, s.contacts.triangulation, candidates_);
     appendSweptOverlaps(candidates_, scene.discs, swept.discReach, overlaps_);
   }

@@ -51,11 +51,11 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
   touching.wallReach.assign(scene.walls.size(), Vec3::Zero());
   touching.reachFactor = touching.absoluteReach = touching.minGap = 0.0;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
-  if (mayMeetOutsideProgram(swept.sphereReach, s.contacts.minGap * meanRadius(scene))) {
+  const double L = as.lengthScale;  // the mean radius: the criterion's unit
+  if (mayMeetOutsideProgram(swept.sphereReach, s.contacts.minGap * L)) {
     checker_.find(scene, swept, s.contacts.triangulation, candidates_);
     appendSweptOverlaps(candidates_, scene.spheres, swept.sphereReach, overlaps_);
   }
-  const double L = as.lengthScale;
   double maxOverlap = 0.0;
   const int added = appendMissedContacts(contacts_, overlaps_, scene.spheres, scene.walls, s.contacts.verifyOverlap * L,
                                          add, keys_, maxOverlap);

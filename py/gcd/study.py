@@ -20,9 +20,10 @@ SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
 
 def addSolverArguments(parser):
     """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance, --rolling-resistance,
-    --split-almost-solved, --centrality-correctors, --reach-factor, --absolute-reach, --export-problem (default: the engine's; --tangential-compliance 0 is the rigid rule;
-    --rolling-resistance ETA replaces the materials' rolling resistance; --split-almost-solved 0 accepts almost
-    solved steps as they are; --export-problem DIR writes every solve's program there, for gcd-solve)."""
+    --split-almost-solved, --centrality-correctors, --reach-factor, --absolute-reach, --export-problem (default:
+    the engine's; --tangential-compliance 0 is the rigid rule; --rolling-resistance ETA replaces the materials'
+    rolling resistance; --split-almost-solved 0 accepts almost solved steps as they are; --export-problem DIR
+    writes every solve's program there, for gcd-solve)."""
     for dest, attribute, kind in SOLVER_OPTIONS:
         parser.add_argument("--" + dest.replace("_", "-"), type=kind, default=None,
                             help="engine %s (default: gcd's)" % attribute)

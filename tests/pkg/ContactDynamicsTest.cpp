@@ -333,7 +333,6 @@ TEST(ContactDynamics, MissedPairsAreFoundAfterTheSolveAndAdded) {
   EXPECT_GT(r.discs[2].pos.y(), 0.5 - 1e-8);                                    // stopped by the floor
 }
 
-
 // The check also sees pairs that pass through each other within the step and end apart (the grains move
 // along straight lines over a step): a disc flying at a resting one fast enough to come out on the other side
 // is stopped against it once the pair is added: the head-on collision (theta = 1, perfectly inelastic) ends

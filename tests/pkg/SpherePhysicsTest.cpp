@@ -526,7 +526,6 @@ TEST(SpherePhysics, BadInputNamesTheSphereAndTheRange) {
   expectMentions(errorOf(ok, nonAssociated), {"dilation", "[0, inf)"});
 }
 
-
 // The a posteriori check in 3D, for a pair that passes through each other within the step and ends apart: a
 // sphere flying at a resting one fast enough to come out on the other side is stopped against it once the
 // pair is added (theta = 1: the pair ends touching, displacements (3.0 +- 0.05) / 2 along the line of centres).

@@ -96,7 +96,6 @@ TEST(PotentialContacts, TinyAndCollinearScenesUseBruteForce) {
   EXPECT_EQ(found.size(), 4u);  // the four touching neighbours
 }
 
-
 // The check of pairs met on the way is skipped only when no pair outside the program can have met: every such
 // pair starts more than minGap rMean apart, and a pair closes at most twice the largest displacement.
 TEST(MissedContacts, PairsOutsideTheProgramCanMeetOnlyBeyondHalfTheGapFloor) {
