@@ -8,7 +8,7 @@
 // --ordering replaces the file's fill-reducing ordering, and with it the force form's LU (amd: KLU; metis,
 // nesdis: UMFPACK with METIS; auto: the solver's own rule);
 // --tolerance replaces the file's tolerance (and raises its acceptable tolerance to at least T);
-// --history adds the residual at the start of every iteration; exit status 0 when the problem was read
+// --history adds the residual at the start of every iteration and the step length taken in each; exit status 0 when the problem was read
 // and solved or not (the status says which), 2 for bad usage or a bad file.
 #include "OrderingOption.hpp"
 #include "InputError.hpp"
@@ -78,6 +78,9 @@ int main(int argc, char** argv) {
       std::printf(", \"residual_history\": [");
       for (size_t k = 0; k < info.residualHistory.size(); ++k)
         std::printf("%s%.17g", k ? ", " : "", info.residualHistory[k]);
+      std::printf("], \"step_lengths\": [");
+      for (size_t k = 0; k < info.stepLengths.size(); ++k)
+        std::printf("%s%.4g", k ? ", " : "", info.stepLengths[k]);
       std::printf("]");
     }
     std::printf("}\n");

@@ -31,7 +31,8 @@ void ConicKkt::prepare(SolveInfo& info) {
   solves_ = 0;
   y_->setZero(n);
   for (Eigen::VectorXd* v : {&rd_, &atz_, &hy_, &r1_, &e1_, &cy_, &rhs_, &dy_, &keepDy_, &bestY_}) v->setZero(n);
-  for (Eigen::VectorXd* v : {&rp_, &r2_, &keepR2_, &shift_, &w_, &e2_, &w2dz_, &cz_, &ay_}) v->setZero(m);
+  for (Eigen::VectorXd* v : {&rp_, &r2_, &keepR2_, &shift_, &w_, &e2_, &w2dz_, &cz_, &ay_, &ady_, &keepAdy_})
+    v->setZero(m);
 }
 
 void ConicKkt::assemble(const CompositeCone& cones, const Eigen::VectorXd*, const Eigen::VectorXd*) {
@@ -91,30 +92,29 @@ ResidualNorms ConicKkt::residuals(const CompositeCone& cones, const Eigen::Vecto
 // Reduced solve of the regularised augmented system
 //   [H  A'; A  -(W^2 + rho I)] (dy, dz) = (r1, r2)
 // by K dy = r1 + A' X r2, dz = X (A dy - r2), X = (W^2 + rho I)^{-1} (the matrix factorised).
+// A dy is returned in ady (the direction's ds needs it too).
 void ConicKkt::solveReduced(const CompositeCone& cones, const Eigen::VectorXd& r1, const Eigen::VectorXd& r2,
-                            Eigen::VectorXd& dy, Eigen::VectorXd& dz) {
+                            Eigen::VectorXd& dy, Eigen::VectorXd& dz, Eigen::VectorXd& ady) {
   const ConicProblem& pb = *pb_;
   cones.mulRegularizedInverse(r2, w_);
   rhs_ = r1;
   pb.multiplyTransposeAdd(w_, rhs_);
   linear_->solve(rhs_.data(), dy.data());
   ++solves_;
-  pb.multiply(dy, ay_);
-  ay_ -= r2;
-  cones.mulRegularizedInverse(ay_, dz);
+  pb.multiply(dy, ady);
+  w_ = ady - r2;
+  cones.mulRegularizedInverse(w_, dz);
 }
 
 // Newton direction (eqs. 49, 55-57) for the complementarity right-hand side d: with ds eliminated,
 //   H dy + A' dz = -r_d,   A dy - W^2 dz = -r_p + W (lambda \ d),   ds = -r_p - A dy.
 void ConicKkt::direction(const CompositeCone& cones, const Eigen::VectorXd&, const Eigen::VectorXd& z,
                          const Eigen::VectorXd& d, Eigen::VectorXd& ds, Eigen::VectorXd& dz) {
-  const ConicProblem& pb = *pb_;
   r1_ = -rd_;
   cones.rhsShift(z, d, shift_);
   r2_ = shift_ - rp_;
-  solveReduced(cones, r1_, r2_, dy_, dz);
-  pb.multiply(dy_, ay_);
-  ds = -rp_ - ay_;
+  solveReduced(cones, r1_, r2_, dy_, dz, ady_);
+  ds = -rp_ - ady_;
 }
 
 // The same system refined against the unregularised W^2.
@@ -126,18 +126,17 @@ void ConicKkt::refine(const CompositeCone& cones, const Eigen::VectorXd&, const 
     pb.hessianMultiply(dy_, hy_);
     e1_ = r1_ - hy_;
     pb.multiplyTransposeSubtract(dz, e1_);
-    pb.multiply(dy_, ay_);
     cones.mulW2(dz, w2dz_);
-    e2_ = r2_ - ay_ + w2dz_;
+    e2_ = r2_ - ady_ + w2dz_;
     const double error = std::max(infNorm(e1_) / dualScale_, infNorm(e2_));
     if (error <= refinementTarget || error > kRefinementStagnation * previous) break;
     previous = error;
-    solveReduced(cones, e1_, e2_, cy_, cz_);
+    solveReduced(cones, e1_, e2_, cy_, cz_, ay_);
     dy_ += cy_;
     dz += cz_;
+    pb.multiply(dy_, ady_);
   }
-  pb.multiply(dy_, ay_);
-  ds = -rp_ - ay_;
+  ds = -rp_ - ady_;
 }
 
 // A run-away iterate is a certificate when, normalised, it satisfies the Farkas conditions. Multipliers z

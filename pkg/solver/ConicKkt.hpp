@@ -44,10 +44,12 @@ class ConicKkt final : public KktSystem {
   void keepDirection() override {
     keepDy_ = dy_;
     keepR2_ = r2_;
+    keepAdy_ = ady_;
   }
   void restoreDirection() override {
     dy_ = keepDy_;
     r2_ = keepR2_;
+    ady_ = keepAdy_;
   }
   void step(double alpha) override { *y_ += alpha * dy_; }
   void keepBest() override { bestY_ = *y_; }
@@ -61,7 +63,7 @@ class ConicKkt final : public KktSystem {
 
  private:
   void solveReduced(const CompositeCone& cones, const Eigen::VectorXd& r1, const Eigen::VectorXd& r2,
-                    Eigen::VectorXd& dy, Eigen::VectorXd& dz);
+                    Eigen::VectorXd& dy, Eigen::VectorXd& dz, Eigen::VectorXd& ady);
 
   SolverSettings settings_;
   std::unique_ptr<LinearSolver> linear_;
@@ -87,10 +89,12 @@ class ConicKkt final : public KktSystem {
   Eigen::VectorXd cy_;      ///< (n) refinement correction
   Eigen::VectorXd cz_;      ///< (m) refinement correction
   Eigen::VectorXd rhs_;     ///< (n) reduced right-hand side
-  Eigen::VectorXd ay_;      ///< (m) A y or A dy
+  Eigen::VectorXd ay_;      ///< (m) A y, or A times a refinement's correction
+  Eigen::VectorXd ady_;     ///< (m) A dy of the current direction
   Eigen::VectorXd dy_;      ///< (n) direction
   Eigen::VectorXd keepDy_;  ///< (n) direction before a centrality corrector
   Eigen::VectorXd keepR2_;  ///< (m) its r2
+  Eigen::VectorXd keepAdy_; ///< (m) its A dy
   Eigen::VectorXd bestY_;   ///< (n) unknowns of the best iterate
 };
 
