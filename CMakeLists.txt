@@ -31,13 +31,17 @@ find_library(BTF_LIBRARY btf REQUIRED)
 find_library(AMD_LIBRARY amd REQUIRED)
 find_library(COLAMD_LIBRARY colamd REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+# The BLAS CHOLMOD itself calls (libsuitesparse-dev depends on a libblas.so): the dense kernels of the
+# supernodal LU (pkg/solver/SupernodalLu.cpp).
+find_library(BLAS_LIBRARY blas REQUIRED)
 # libgomp (linked only, no -fopenmp: gcd's own code stays serial) to keep CHOLMOD's OpenMP loop serial
 # (pkg/solver/CholmodSolver.cpp).
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(gcd_cholmod INTERFACE)
 target_include_directories(gcd_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(gcd_cholmod INTERFACE ${KLU_LIBRARY} ${BTF_LIBRARY} ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY}
-                      ${AMD_LIBRARY} ${COLAMD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${OpenMP_CXX_LIBRARIES})
+                      ${AMD_LIBRARY} ${COLAMD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${BLAS_LIBRARY}
+                      ${OpenMP_CXX_LIBRARIES})
 
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-Wall -Wextra -Wno-unused-parameter)

@@ -1,4 +1,5 @@
-// The --ordering option of the benchmark tools (gcd-bench, gcd-solve): auto, amd, metis, nesdis.
+// The --ordering and --lu options of the benchmark tools (gcd-bench, gcd-solve): auto, amd, metis, nesdis;
+// supernodal, klu, umfpack.
 #pragma once
 
 #include "solver/SolverSettings.hpp"
@@ -24,6 +25,24 @@ inline const char* orderingName(Ordering o) {
     case Ordering::Amd: return "amd";
     case Ordering::Metis: return "metis";
     case Ordering::NestedDissection: return "nesdis";
+  }
+  return "?";
+}
+
+/// The force form's LU named `name` (supernodal, klu, umfpack), or none for an unknown name.
+inline std::optional<ForceFormLu> parseForceFormLu(const std::string& name) {
+  if (name == "supernodal") return ForceFormLu::Supernodal;
+  if (name == "klu") return ForceFormLu::Klu;
+  if (name == "umfpack") return ForceFormLu::Umfpack;
+  return std::nullopt;
+}
+
+/// The option's name of `lu`.
+inline const char* forceFormLuName(ForceFormLu lu) {
+  switch (lu) {
+    case ForceFormLu::Supernodal: return "supernodal";
+    case ForceFormLu::Klu: return "klu";
+    case ForceFormLu::Umfpack: return "umfpack";
   }
   return "?";
 }

@@ -2,11 +2,11 @@
 // one JSON line: status, iterations, objective, residual, seconds, factorizations, factorization_seconds,
 // stalled, solves, substitution_seconds, analyse_seconds, factor_nnz (of the last factorisation: L, or L + U).
 //
-//   gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] [--write-solution OUT.json]
-//             [--history]
+//   gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] [--lu supernodal|klu|umfpack]
+//             [--write-solution OUT.json] [--history]
 //
-// --ordering replaces the file's fill-reducing ordering, and with it the force form's LU (amd: KLU; metis,
-// nesdis: UMFPACK with METIS; auto: the solver's own rule);
+// --ordering replaces the file's fill-reducing ordering (of CHOLMOD and of the supernodal LU);
+// --lu chooses the force form's LU (default supernodal; klu and umfpack, SuiteSparse's, for comparison);
 // --tolerance replaces the file's tolerance (and raises its acceptable tolerance to at least T);
 // --history adds the residual at the start of every iteration and the step length taken in each; exit status 0 when the problem was read
 // and solved or not (the status says which), 2 for bad usage or a bad file.
@@ -26,7 +26,7 @@ namespace {
 [[noreturn]] void usage() {
   std::fprintf(stderr,
                "usage: gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] "
-               "[--write-solution OUT.json] [--history]\n");
+               "[--lu supernodal|klu|umfpack] [--write-solution OUT.json] [--history]\n");
   std::exit(2);
 }
 
@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   double tolerance = -1.0;
   bool history = false;
   std::optional<gcd::Ordering> ordering;
+  std::optional<gcd::ForceFormLu> lu;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--tolerance" && a + 1 < argc) {
@@ -48,6 +49,9 @@ int main(int argc, char** argv) {
     } else if (arg == "--ordering" && a + 1 < argc) {
       ordering = gcd::bench::parseOrdering(argv[++a]);
       if (!ordering) usage();
+    } else if (arg == "--lu" && a + 1 < argc) {
+      lu = gcd::bench::parseForceFormLu(argv[++a]);
+      if (!lu) usage();
     } else if (arg == "--history") {
       history = true;
     } else if (!arg.empty() && arg[0] != '-' && file.empty()) {
@@ -64,6 +68,7 @@ int main(int argc, char** argv) {
       stored.settings.acceptableTolerance = std::max(stored.settings.acceptableTolerance, tolerance);
     }
     if (ordering) stored.settings.ordering = *ordering;
+    if (lu) stored.settings.forceFormLu = *lu;
     const auto t0 = std::chrono::steady_clock::now();
     const gcd::StoredSolve out = gcd::solveStored(stored);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -2,6 +2,8 @@
 // array handed to factor(): no copies per iteration.
 #include "solver/LinearSolver.hpp"
 
+#include "solver/CholmodSettings.hpp"
+
 #include <cholmod.h>
 #include <omp.h>
 
@@ -12,8 +14,6 @@
 
 namespace gcd {
 namespace {
-
-constexpr int kMetisFrom = 30000;  // unknowns
 
 // CHOLMOD's supernodal factorisation (SuiteSparse 5.12) scatters each supernode's columns of K in an OpenMP loop
 // with a fixed team of 4 threads (its compile-time CHOLMOD_OMP_NUM_THREADS, whatever OMP_NUM_THREADS says). On
@@ -41,18 +41,12 @@ class CholmodSolver final : public LinearSolver {
     // Measured on stored steps of settled packings (bench/, one 2-core machine, CHOLMOD's OpenMP team kept
     // out, below), per solve: the supernodal factorisation is as fast as the simplicial one at 1,500 discs
     // (flops/nnz(L) = 53; its factorisations are faster, its solves slower), 1.5x faster at 4,000 (89) and
-    // 1.65x at 10,000 (117): switch at CHOLMOD's default 40. Supernodes amalgamated up to 16 / 48 / 96 columns
-    // with at most 40 / 20 / 10 % explicit zeros: at 26,000 discs 18-22 % faster per solve than 32 / 96 / 192
-    // with 95 / 40 / 20 % (the factor's zeros cost every triangular solve), 3D 17 % (1,000 spheres) and 30 %
-    // (5,000). (With the OpenMP team the simplicial factorisation had looked 3x faster at 1,500 discs.)
+    // 1.65x at 10,000 (117): switch at CHOLMOD's default 40. Supernodes amalgamated as in
+    // cholmod_settings::amalgamate. (With the OpenMP team the simplicial factorisation had looked 3x faster
+    // at 1,500 discs.)
     common_.supernodal = CHOLMOD_AUTO;
     common_.supernodal_switch = 40;
-    common_.nrelax[0] = 16;
-    common_.nrelax[1] = 48;
-    common_.nrelax[2] = 96;
-    common_.zrelax[0] = 0.4;
-    common_.zrelax[1] = 0.2;
-    common_.zrelax[2] = 0.1;
+    cholmod_settings::amalgamate(common_);
     common_.final_ll = 1;  // keep L L' (no conversion to LDL')
     common_.quick_return_if_not_posdef = 1;
     common_.print = 0;
@@ -67,17 +61,8 @@ class CholmodSolver final : public LinearSolver {
   void analyse(const SparsePattern& p) override {
     freeWorkspace();
     n_ = p.n;
-    // The fill-reducing ordering of the pattern as given: AMD alone on small systems (the ordering is redone
-    // whenever the contact pattern changes, so its cost counts); AMD and METIS on large ones, keeping the one
-    // with less fill (30% fewer flops at 26,000 discs).
-    common_.nmethods = 1;
-    common_.method[0].ordering = CHOLMOD_AMD;
-    if (ordering_ == Ordering::Metis) common_.method[0].ordering = CHOLMOD_METIS;
-    if (ordering_ == Ordering::NestedDissection) common_.method[0].ordering = CHOLMOD_NESDIS;
-    if (ordering_ == Ordering::Auto && p.n >= kMetisFrom) {
-      common_.nmethods = 2;
-      common_.method[1].ordering = CHOLMOD_METIS;
-    }
+    // The fill-reducing ordering of the pattern as given (cholmod_settings::chooseOrdering).
+    cholmod_settings::chooseOrdering(common_, ordering_, p.n);
     wrap(p.n, p.colPtr.data(), p.rowIdx.data(), p.nnz(), 1);
     cholmod_factor* ordered = cholmod_analyze(&matrix_, &common_);
     if (ordered == nullptr) throw std::runtime_error("CHOLMOD analyse failed");

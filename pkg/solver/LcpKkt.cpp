@@ -5,22 +5,26 @@
 #include <limits>
 
 namespace gcd {
-LcpKkt::LcpKkt(const SolverSettings& settings)
-    : settings_(settings), linear_(settings.dense ? makeDenseSolver() : makeKluSolver()) {}
+// The force form's LU (SolverSettings::forceFormLu). Measured per factorisation on stored steps (gcd-solve
+// --lu, nu = 0, the same iterates with each), supernodal / KLU / UMFPACK: the 1,500-disc column's first step at
+// 25 steps 9.2 / 58 / - ms, its 5th and 8th steps (8.4 and 12 potential contacts per unknown) 57 / - / 126 and
+// 71 / - / 169 ms; gcd-bench's settled deposits (--dilation 0) 1,500 discs 2.1 / 5.5 ms, 10,000 discs 28 / - /
+// 105 ms, 3D 1,000 spheres 26 / - / 53 ms.
+namespace {
 
-// KLU for small, sparse 2D systems; UMFPACK with METIS for the 3D ones (cones), large 2D ones and dense 2D
-// ones, whose fill KLU's left-looking, BLAS-free factorisation handles several times slower. Measured per
-// factorisation (gcd-solve --ordering amd / metis on stored steps, nu = 0), KLU / UMFPACK: 3,000 spheres
-// 9.2 / 0.67 s; settled 2D deposits of 26,000 discs 1.38 / 0.45 s, 10,000 0.23 / 0.15 s, 5,000 0.056 / 0.074 s,
-// 1,500 (0.74 contacts per unknown) 5.7 / 28 ms; the 1,500-disc column at 100 steps (1.0-1.5 potential
-// contacts per unknown) 4.6-11 / 22-35 ms; at 25 steps, where the potential contacts of grains moving
-// several radii a step reach 2.6 / 4.2 / 6.2 / 8.4 / 12 per unknown: 87 / 101, 142 / 103, 305 / 173,
-// 345 / 214, 579 / 298 ms.
-bool LcpKkt::usesUmfpack(const LcpProblem& problem, Ordering ordering) {
-  if (ordering != Ordering::Auto) return ordering != Ordering::Amd;
-  return problem.hasCones() || problem.n >= kUmfpackUnknowns ||
-         static_cast<double>(problem.blocks()) >= kUmfpackContactsPerUnknown * problem.n;
+std::unique_ptr<LinearSolver> makeForceFormLu(const SolverSettings& settings) {
+  if (settings.dense) return makeDenseSolver();
+  switch (settings.forceFormLu) {
+    case ForceFormLu::Klu: return makeKluSolver();
+    case ForceFormLu::Umfpack: return makeUmfpackSolver(true);
+    case ForceFormLu::Supernodal: break;
+  }
+  return makeSupernodalLuSolver(settings.ordering);
 }
+
+}  // namespace
+
+LcpKkt::LcpKkt(const SolverSettings& settings) : settings_(settings), linear_(makeForceFormLu(settings)) {}
 
 void LcpKkt::bind(const LcpProblem& problem, Eigen::VectorXd& y, Eigen::VectorXd& sigma) {
   pb_ = &problem;
@@ -29,14 +33,6 @@ void LcpKkt::bind(const LcpProblem& problem, Eigen::VectorXd& y, Eigen::VectorXd
   groupKind_.clear();
   groupStart_.assign(1, 0);
   coneGroup_.assign(problem.blocks(), -1);
-  if (!settings_.dense) {
-    const bool umfpack = usesUmfpack(problem, settings_.ordering);
-    if (umfpack != umfpack_) {
-      linear_ = umfpack ? makeUmfpackSolver(true) : makeKluSolver();
-      umfpack_ = umfpack;
-      K_ = ReducedMatrix();  // the new solver has no symbolic analysis yet
-    }
-  }
   if (!problem.hasCones()) return;
   for (int b = 0; b < problem.blocks(); ++b) {
     int r = problem.rowStart[b];

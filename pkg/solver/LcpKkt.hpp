@@ -13,9 +13,9 @@
 // the block through its eigenpairs, W_b = sum_j d_j (Psi v_j)(Phi v_j)' + the orthant rows: the same sums of
 // rank-one terms with positive weights as orthant rows, so the inverse below applies unchanged. Its regularised inverse
 // (W + rho I)^{-1} is formed block by block (Cauchy-Binet determinants and minors: a sliding contact's W is
-// rank-one dominated and a e - b c would cancel to noise), and K = H + sum_b B_b' (W_b + rho I)^{-1} B_b is
-// factorised by a sparse LU (KLU for small, sparse 2D problems, UMFPACK with METIS with cones, from
-// kUmfpackUnknowns or kUmfpackContactsPerUnknown on, or dense for tests), refined against the unregularised W.
+// rank-one dominated and a e - b c would cancel to noise), and K = H + sum_b B_b' (W_b + rho I)^{-1} B_b, whose
+// pattern is symmetric, is factorised by a sparse LU (SolverSettings::forceFormLu: gcd's supernodal LU by
+// default, or dense for tests), refined against the unregularised W.
 #pragma once
 
 #include "solver/KktSystem.hpp"
@@ -31,14 +31,6 @@ namespace gcd {
 
 class LcpKkt final : public KktSystem {
  public:
-  /// From this many unknowns on, a 2D force form is factorised by UMFPACK with METIS instead of KLU.
-  static constexpr int kUmfpackUnknowns = 20000;
-  /// ... and from this many contacts (blocks) per unknown on: the fill of a dense contact graph.
-  static constexpr double kUmfpackContactsPerUnknown = 3.0;
-  /// Whether `problem` is factorised by UMFPACK with METIS (else KLU): Ordering::Auto, the rule above;
-  /// Amd: KLU; Metis, NestedDissection: UMFPACK.
-  static bool usesUmfpack(const LcpProblem& problem, Ordering ordering);
-
   explicit LcpKkt(const SolverSettings& settings);
 
   /// The problem of the next solve and where its unknowns y and forces sigma live.
@@ -92,7 +84,6 @@ class LcpKkt final : public KktSystem {
   double loadRef_ = 1.0;
   double dualScale_ = 1.0;
   int solves_ = 0;
-  bool umfpack_ = false;  ///< linear_ is UMFPACK (else KLU, or dense)
   // The cones of the rows (LcpProblem::coneSizes): groups of rows in order, each one second-order cone or a
   // run of orthant rows; coneGroup_[b] is the group of block b's first cone (its others follow), or -1.
   std::vector<ConeKind> groupKind_;

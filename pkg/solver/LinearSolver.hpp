@@ -44,11 +44,16 @@ class LinearSolver {
 
 /// Supernodal/simplicial sparse Cholesky from SuiteSparse CHOLMOD, with the given ordering.
 std::unique_ptr<LinearSolver> makeCholmodSolver(Ordering ordering = Ordering::Auto);
-/// Sparse LU from SuiteSparse UMFPACK (symmetric strategy; AMD ordering, or METIS when `metis`): the
-/// multifrontal (BLAS) LU of the 3D force form, whose fill KLU factorises an order of magnitude slower.
+/// Sparse LU from SuiteSparse UMFPACK (symmetric strategy; AMD ordering, or METIS when `metis`): multifrontal
+/// (BLAS), for comparison with the supernodal LU.
 std::unique_ptr<LinearSolver> makeUmfpackSolver(bool metis = false);
-/// Sparse LU from SuiteSparse KLU (AMD ordering, partial pivoting): the default for the unsymmetric systems.
+/// Sparse LU from SuiteSparse KLU (AMD ordering, partial pivoting): the supernodal LU's fallback, and for
+/// comparison.
 std::unique_ptr<LinearSolver> makeKluSolver();
+/// Multifrontal supernodal LU without pivoting on CHOLMOD's supernodal analysis of the (symmetric) pattern,
+/// the given ordering; a factorisation with a pivot below its floor is redone by KLU, as are the later ones
+/// of the same pattern. For unsymmetric matrices with a symmetric pattern and a strong diagonal.
+std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering = Ordering::Auto);
 /// Dense Cholesky (Eigen LLT): the reference path for tests.
 std::unique_ptr<LinearSolver> makeDenseSolver();
 

@@ -3,15 +3,21 @@
 
 namespace gcd {
 
-/// Fill-reducing ordering of the sparse Cholesky factorisation (CHOLMOD). The force form's LU follows it:
-/// Auto = KLU (AMD) for 2D problems below 20,000 unknowns with fewer than 3 contacts per unknown, UMFPACK with
-/// METIS with cones (3D), above or denser (LcpKkt::usesUmfpack); Amd = KLU, Metis / NestedDissection = UMFPACK
-/// with METIS.
+/// Fill-reducing ordering of the sparse factorisations: CHOLMOD's Cholesky of the conic programs and the
+/// supernodal LU of the force form (ForceFormLu::Supernodal).
 enum class Ordering {
   Auto,              ///< AMD below 30,000 unknowns; AMD and METIS above, the one with less fill kept
   Amd,               ///< approximate minimum degree
   Metis,             ///< METIS nested dissection of the graph of K
   NestedDissection,  ///< CHOLMOD's own nested dissection (METIS-based, constrained minimum degree within)
+};
+
+/// The sparse LU of the force form's unsymmetric reduced matrix (LcpKkt).
+enum class ForceFormLu {
+  Supernodal,  ///< gcd's multifrontal supernodal LU on CHOLMOD's analysis (the ordering above; KLU for a
+               ///< factorisation without a usable unpivoted pivot)
+  Klu,         ///< SuiteSparse KLU (AMD, partial pivoting), for comparison
+  Umfpack,     ///< SuiteSparse UMFPACK (symmetric strategy, METIS), for comparison
 };
 
 struct SolverSettings {
@@ -55,8 +61,10 @@ struct SolverSettings {
   double divergenceBound = 1e10;
   /// Use the dense Cholesky path instead of CHOLMOD (for tests and small problems only).
   bool dense = false;
-  /// Ordering of CHOLMOD's factorisation (the symmetric systems of the conic programs).
+  /// Ordering of the sparse factorisations (CHOLMOD's, and the force form's supernodal LU).
   Ordering ordering = Ordering::Auto;
+  /// The force form's LU. Not stored with a problem (docs/problem-format.md): a replay uses the default.
+  ForceFormLu forceFormLu = ForceFormLu::Supernodal;
 };
 
 /// @throws InputError naming the setting, its value and its range.

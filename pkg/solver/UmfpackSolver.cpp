@@ -1,8 +1,8 @@
 // UMFPACK behind the LinearSolver seam: the LU of the unsymmetric reduced system K = H + sum B' (Psi D Phi' +
 // rho I)^{-1} B of non-associated sliding (paper 4.1, eqs. 45-46, 55-56, in the force form of LcpProblem.hpp)
-// in 3D and for large 2D problems (LcpKkt; KLU below). Multifrontal with BLAS: at 3,000 spheres 0.67 s per
-// factorisation with METIS against 9.2 s for KLU. Symbolic analysis once per pattern, numeric LU per
-// iteration.
+// (SolverSettings::forceFormLu = Umfpack, for comparison with the default supernodal LU). Multifrontal with
+// BLAS: at 3,000 spheres 0.67 s per factorisation with METIS against 9.2 s for KLU. Symbolic analysis once per
+// pattern, numeric LU per iteration.
 #include "solver/LinearSolver.hpp"
 
 #include <umfpack.h>

@@ -1,7 +1,6 @@
 // The sparse factorisations behind the interior-point loop against a dense reference: CHOLMOD on a
-// symmetric positive definite matrix (upper triangle), KLU and UMFPACK on an unsymmetric one with a
-// symmetric pattern (the LCP's K), including KLU's refactorisation with new values on the same pattern.
-#include "solver/LcpKkt.hpp"
+// symmetric positive definite matrix (upper triangle), KLU, UMFPACK and the supernodal LU on unsymmetric ones
+// with a symmetric pattern (the LCP's K), including refactorisations with new values on the same pattern.
 #include "solver/LinearSolver.hpp"
 
 #include <Eigen/Dense>
@@ -115,40 +114,11 @@ TEST(LinearSolver, CholmodSupernodalFactorisationStartsNoThreads) {
   EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-12);
 }
 
-// Which LU factorises a force form (LcpKkt::usesUmfpack): KLU for a small, sparse 2D system; UMFPACK with
-// METIS with a second-order cone, from kUmfpackUnknowns unknowns, or from kUmfpackContactsPerUnknown
-// contacts per unknown (the dense contact graphs of large steps); an explicit ordering decides alone.
-TEST(LinearSolver, ForceFormLuFollowsSizeDensityAndCones) {
-  const auto problem = [](int n, int blocks, bool cone) {
-    LcpProblem pb;
-    pb.reset(n);
-    const int dof[] = {0};
-    const double one[] = {1.0}, zero[] = {0.0};
-    for (int b = 0; b < blocks; ++b) pb.addBlock(dof, 1, one, zero, 1, one, one, 1);
-    if (cone) {
-      const int dofs3[] = {0};
-      const double b3[] = {1.0, 0.0, 0.0}, c3[] = {0.0, 0.0, 0.0};
-      const double phi[] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-      pb.addBlock(dofs3, 1, b3, c3, 3, phi, phi, 3, {3});
-    }
-    return pb;
-  };
-  const int n = 10, dense = static_cast<int>(LcpKkt::kUmfpackContactsPerUnknown * n);
-  EXPECT_FALSE(LcpKkt::usesUmfpack(problem(n, dense - 1, false), Ordering::Auto));
-  EXPECT_TRUE(LcpKkt::usesUmfpack(problem(n, dense, false), Ordering::Auto));
-  EXPECT_TRUE(LcpKkt::usesUmfpack(problem(n, 1, true), Ordering::Auto));
-  EXPECT_FALSE(LcpKkt::usesUmfpack(problem(LcpKkt::kUmfpackUnknowns - 1, 1, false), Ordering::Auto));
-  EXPECT_TRUE(LcpKkt::usesUmfpack(problem(LcpKkt::kUmfpackUnknowns, 1, false), Ordering::Auto));
-  EXPECT_FALSE(LcpKkt::usesUmfpack(problem(n, dense, true), Ordering::Amd));
-  EXPECT_TRUE(LcpKkt::usesUmfpack(problem(n, 1, false), Ordering::Metis));
-  EXPECT_TRUE(LcpKkt::usesUmfpack(problem(n, 1, false), Ordering::NestedDissection));
-}
-
 TEST(LinearSolver, KluAndUmfpackSolveUnsymmetricAndRefactor) {
   const Sparse m = makeMatrix(200, false, 3, 0.5);
   using Make = std::unique_ptr<LinearSolver> (*)();
   const Make makers[] = {&makeKluSolver, [] { return makeUmfpackSolver(false); },
-                         [] { return makeUmfpackSolver(true); }};
+                         [] { return makeUmfpackSolver(true); }, [] { return makeSupernodalLuSolver(); }};
   for (Make make : makers) {
     auto solver = make();
     solver->analyse(m.pattern);
@@ -158,6 +128,81 @@ TEST(LinearSolver, KluAndUmfpackSolveUnsymmetricAndRefactor) {
     ASSERT_EQ(next.pattern.rowIdx, m.pattern.rowIdx);
     expectSolves(*solver, next, 6);
   }
+}
+
+// The supernodal LU on the graph of a 2D packing's reduced matrix (3 unknowns per node of a 30 x 30 grid,
+// every node coupled to its 8 neighbours: supernodes of many columns, fronts with update matrices passed
+// up the tree), unsymmetric values with a dominant diagonal, against the dense matrix, in each ordering;
+// then new values on the same pattern.
+TEST(LinearSolver, SupernodalLuSolvesUnsymmetricWithSymmetricPattern) {
+  const int side = 30, dofs = 3, n = side * side * dofs;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto build = [&](double shift) {
+    Sparse m;
+    m.dense = Eigen::MatrixXd::Zero(n, n);
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (x + dx < 0 || x + dx >= side || y + dy < 0 || y + dy >= side) continue;
+            for (int a = 0; a < dofs; ++a)
+              for (int b = 0; b < dofs; ++b)
+                m.dense(((y * side + x) * dofs) + a, (((y + dy) * side + x + dx) * dofs) + b) = u(rng);
+          }
+    for (int i = 0; i < n; ++i) m.dense(i, i) = shift + m.dense.row(i).cwiseAbs().sum();
+    m.pattern.n = n;
+    m.pattern.upper = false;
+    m.pattern.colPtr.assign(1, 0);
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i)
+        if (m.dense(i, j) != 0.0) {
+          m.pattern.rowIdx.push_back(i);
+          m.values.push_back(m.dense(i, j));
+        }
+      m.pattern.colPtr.push_back(static_cast<int>(m.pattern.rowIdx.size()));
+    }
+    return m;
+  };
+  const Sparse m = build(0.5), next = build(1e-3);
+  ASSERT_EQ(next.pattern.rowIdx, m.pattern.rowIdx);
+  for (Ordering ordering : {Ordering::Auto, Ordering::Amd, Ordering::Metis, Ordering::NestedDissection}) {
+    auto solver = makeSupernodalLuSolver(ordering);
+    solver->analyse(m.pattern);
+    expectSolves(*solver, m, 12);
+    // L + U of a supernodal factor: more than the matrix, less than the dense matrix.
+    EXPECT_GT(solver->factorNnz(), m.pattern.nnz());
+    EXPECT_LT(solver->factorNnz(), static_cast<long>(n) * n / 4);
+    expectSolves(*solver, next, 13);
+  }
+}
+
+// A matrix that needs pivoting ([0 1; 1 0] blocks on the diagonal): the unpivoted LU fails its pivot floor
+// and KLU factorises it, and the next factorisation of the pattern too.
+TEST(LinearSolver, SupernodalLuFallsBackToKluWithoutAUsablePivot) {
+  const int n = 40;
+  Sparse m;
+  m.dense = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i + 1 < n; i += 2) {
+    m.dense(i, i + 1) = 1.0 + 0.01 * i;
+    m.dense(i + 1, i) = 2.0;
+    m.dense(i + 1, i + 1) = 0.5;
+  }
+  m.pattern.n = n;
+  m.pattern.upper = false;
+  m.pattern.colPtr.assign(1, 0);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i)
+      if ((i / 2) == (j / 2)) {
+        m.pattern.rowIdx.push_back(i);
+        m.values.push_back(m.dense(i, j));
+      }
+    m.pattern.colPtr.push_back(static_cast<int>(m.pattern.rowIdx.size()));
+  }
+  auto solver = makeSupernodalLuSolver(Ordering::Amd);
+  solver->analyse(m.pattern);
+  expectSolves(*solver, m, 14);
+  expectSolves(*solver, m, 15);
 }
 
 }  // namespace

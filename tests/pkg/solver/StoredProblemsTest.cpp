@@ -55,6 +55,29 @@ TEST(StoredProblems, ReplayAsRecorded) {
   }
 }
 
+// The force form's three LUs (the supernodal one, KLU, UMFPACK) take the stored Coulomb problems along the
+// same path: the same status and iterations, the same answer to within the solve's residual (the 2D one ends
+// on the stall rule, almost solved at 7.6e-6, where the LUs' rounding moves the best iterate).
+TEST(StoredProblems, ForceFormLusAgree) {
+  for (const char* name : {"biaxial_500_nu001.json", "spheres_300_coulomb_rolling.json"}) {
+    SCOPED_TRACE(name);
+    StoredProblem stored = readProblem(kDir + "/" + name);
+    ASSERT_TRUE(stored.forceForm);
+    std::vector<StoredSolve> outs;
+    for (ForceFormLu lu : {ForceFormLu::Supernodal, ForceFormLu::Klu, ForceFormLu::Umfpack}) {
+      stored.settings.forceFormLu = lu;
+      outs.push_back(solveStored(stored));
+    }
+    for (const StoredSolve& out : outs) {
+      EXPECT_EQ(out.info.status, outs[0].info.status);
+      EXPECT_EQ(out.info.iterations, outs[0].info.iterations);
+      EXPECT_LE(out.info.residual, stored.settings.acceptableTolerance);
+      EXPECT_NEAR(out.objective, outs[0].objective, 10 * outs[0].info.residual * std::max(1.0, std::abs(outs[0].objective)));
+      EXPECT_LT((out.lcp.y - outs[0].lcp.y).lpNorm<Eigen::Infinity>(), 10 * outs[0].info.residual);
+    }
+  }
+}
+
 // A step's program written and read back is the same program: the same iterates bit for bit.
 TEST(StoredProblems, RoundTripIsBitIdentical) {
   const Scene free = randomPacking(200, 3, 0.5);

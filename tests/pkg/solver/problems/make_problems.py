@@ -13,7 +13,7 @@ Problems (the file format is docs/problem-format.md):
   spheres_300_coulomb_rolling.json
                                 a 3D step of a 300-sphere deposit released on a floor (the 5th) with Coulomb
                                 friction (dilation 0, the default tangential spring) and rolling resistance
-                                0.1: the force form with two second-order cones per contact (UMFPACK)
+                                0.1: the force form with two second-order cones per contact
   socp_random_<k>.json          random feasible conic QPs with second-order cones of sizes 2-5, orthant
                                 rows and a general sparse H (off-diagonal entries), seeded
   socp_infeasible.json          a second-order cone and an orthant row that cannot both hold

@@ -1,0 +1,370 @@
+// A multifrontal supernodal LU without pivoting for the force form's reduced matrix K = H + sum_b B_b' (W_b +
+// rho I)^{-1} B_b (LcpKkt): its pattern is symmetric (a block couples the same unknowns on both sides), only
+// its values are not. So the LU without pivoting has the Cholesky factor's structure, L below and U = the
+// same pattern transposed, and CHOLMOD's supernodal symbolic analysis of the pattern (fill-reducing
+// ordering, supernodes, the elimination tree) serves it unchanged. Each supernode's frontal matrix (its
+// columns and rows, the original entries plus the update matrices of its children) is factorised densely
+// (LU of the pivot block, then BLAS: two triangular solves and one product for the update of the parent): the
+// BLAS-3 work that KLU (sparse left-looking, no dense kernels) and UMFPACK (unsymmetric fronts) do not get on
+// this structure. Without pivoting it relies on K's diagonal (the mass term M / dt^2 and each contact's
+// positive weights): a pivot smaller than kPivotFloor times its column's largest entry fails the
+// factorisation, and that one is taken by KLU (partial pivoting) instead, as are all later ones of the same
+// pattern.
+#include "solver/CholmodSettings.hpp"
+#include "solver/LinearSolver.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <cholmod.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+// The Fortran BLAS that CHOLMOD calls (OpenBLAS here).
+extern "C" {
+void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k, const double* alpha,
+            const double* a, const int* lda, const double* b, const int* ldb, const double* beta, double* c,
+            const int* ldc);
+void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
+            const double* alpha, const double* a, const int* lda, double* b, const int* ldb);
+}
+
+namespace gcd {
+namespace {
+
+constexpr double kPivotFloor = 1e-12;  // relative to the largest entry of the pivot's column in the front
+constexpr int kPanel = 32;             // columns per panel of a front's partial factorisation
+
+using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
+using MatrixMap = Eigen::Map<Matrix>;
+
+class SupernodalLu final : public LinearSolver {
+ public:
+  explicit SupernodalLu(Ordering ordering) : ordering_(ordering) { cholmod_start(&common_); }
+  ~SupernodalLu() override { cholmod_finish(&common_); }
+  SupernodalLu(const SupernodalLu&) = delete;
+  SupernodalLu& operator=(const SupernodalLu&) = delete;
+
+  void analyse(const SparsePattern& p) override {
+    if (p.upper) throw std::logic_error("the supernodal LU needs the whole pattern");
+    pattern_ = &p;
+    n_ = p.n;
+    fallback_.reset();
+    useFallback_ = false;
+    symbolic(p);
+    entries(p);
+  }
+
+  bool factor(const double* values) override {
+    if (!useFallback_ && numeric(values)) return true;
+    // A pivot below the floor: KLU from now on for this pattern (its pivots are chosen, not assumed).
+    if (!fallback_) {
+      fallback_ = makeKluSolver();
+      fallback_->analyse(*pattern_);
+    }
+    useFallback_ = true;
+    return fallback_->factor(values);
+  }
+
+  long factorNnz() const override {
+    if (useFallback_) return fallback_->factorNnz();
+    return static_cast<long>(lu_.size());
+  }
+
+ protected:
+  void substitute(const double* b, double* x) override {
+    if (useFallback_) {
+      fallback_->solve(b, x);
+      return;
+    }
+    for (int k = 0; k < n_; ++k) t_[k] = b[perm_[k]];
+    const int ns = static_cast<int>(super_.size()) - 1;
+    // Forward: L (unit diagonal) column block by column block.
+    for (int J = 0; J < ns; ++J) {
+      const int k0 = super_[J], nc = super_[J + 1] - k0, nr = pi_[J + 1] - pi_[J], m = nr - nc;
+      const double* L = &lu_[luStart_[J]];
+      Eigen::Map<Eigen::VectorXd> xc(&t_[k0], nc);
+      const MatrixMap block(const_cast<double*>(L), nr, nc);
+      block.topRows(nc).triangularView<Eigen::UnitLower>().solveInPlace(xc);
+      if (m == 0) continue;
+      work_.head(m).noalias() = block.bottomRows(m) * xc;
+      const int* rows = &s_[pi_[J] + nc];
+      for (int i = 0; i < m; ++i) t_[rows[i]] -= work_[i];
+    }
+    // Back: U, in reverse.
+    for (int J = ns - 1; J >= 0; --J) {
+      const int k0 = super_[J], nc = super_[J + 1] - k0, nr = pi_[J + 1] - pi_[J], m = nr - nc;
+      const double* L = &lu_[luStart_[J]];
+      Eigen::Map<Eigen::VectorXd> xc(&t_[k0], nc);
+      if (m > 0) {
+        const int* rows = &s_[pi_[J] + nc];
+        for (int i = 0; i < m; ++i) work_[i] = t_[rows[i]];
+        const MatrixMap u12(const_cast<double*>(L) + static_cast<long>(nr) * nc, nc, m);
+        xc.noalias() -= u12 * work_.head(m);
+      }
+      const MatrixMap block(const_cast<double*>(L), nr, nc);
+      block.topRows(nc).triangularView<Eigen::Upper>().solveInPlace(xc);
+    }
+    for (int k = 0; k < n_; ++k) x[perm_[k]] = t_[k];  // b is read already: x may alias it
+  }
+
+ private:
+  // CHOLMOD's supernodal analysis of the upper triangle of the (symmetric) pattern.
+  void symbolic(const SparsePattern& p) {
+    std::vector<int> colPtr(static_cast<size_t>(n_) + 1, 0), rowIdx;
+    rowIdx.reserve(static_cast<size_t>(p.nnz()) / 2 + n_);
+    for (int j = 0; j < n_; ++j) {
+      for (int e = p.colPtr[j]; e < p.colPtr[j + 1]; ++e)
+        if (p.rowIdx[e] <= j) rowIdx.push_back(p.rowIdx[e]);
+      colPtr[j + 1] = static_cast<int>(rowIdx.size());
+    }
+    cholmod_sparse a{};
+    a.nrow = a.ncol = static_cast<size_t>(n_);
+    a.nzmax = rowIdx.size();
+    a.p = colPtr.data();
+    a.i = rowIdx.data();
+    a.stype = 1;
+    a.itype = CHOLMOD_INT;
+    a.xtype = CHOLMOD_PATTERN;
+    a.dtype = CHOLMOD_DOUBLE;
+    a.sorted = 1;
+    a.packed = 1;
+    common_.supernodal = CHOLMOD_SUPERNODAL;
+    cholmod_settings::amalgamate(common_);  // CholmodSolver's
+    cholmod_settings::chooseOrdering(common_, ordering_, n_);
+    cholmod_factor* f = cholmod_analyze(&a, &common_);
+    if (f == nullptr || !f->is_super) throw std::runtime_error("CHOLMOD supernodal analysis failed");
+    const int ns = static_cast<int>(f->nsuper);
+    const auto* perm = static_cast<const int*>(f->Perm);
+    const auto* super = static_cast<const int*>(f->super);
+    const auto* pi = static_cast<const int*>(f->pi);
+    const auto* s = static_cast<const int*>(f->s);
+    perm_.assign(perm, perm + n_);
+    super_.assign(super, super + ns + 1);
+    pi_.assign(pi, pi + ns + 1);
+    s_.assign(s, s + pi[ns]);
+    cholmod_free_factor(&f, &common_);
+
+    // Each supernode's rows: its own columns first, then the rows below, sorted (the extend-add and the
+    // solves rely on it); the parent is the supernode of the first row below.
+    colSuper_.resize(n_);
+    for (int J = 0; J < ns; ++J)
+      for (int k = super_[J]; k < super_[J + 1]; ++k) colSuper_[k] = J;
+    parent_.assign(ns, -1);
+    luStart_.assign(static_cast<size_t>(ns) + 1, 0);
+    int maxRows = 1;
+    for (int J = 0; J < ns; ++J) {
+      const int nc = super_[J + 1] - super_[J], nr = pi_[J + 1] - pi_[J];
+      for (int k = 0; k < nc; ++k)
+        if (s_[pi_[J] + k] != super_[J] + k) throw std::runtime_error("unexpected supernode row order");
+      std::sort(s_.begin() + pi_[J] + nc, s_.begin() + pi_[J + 1]);
+      if (nr > nc) parent_[J] = colSuper_[s_[pi_[J] + nc]];
+      if (parent_[J] >= 0 && parent_[J] <= J) throw std::runtime_error("supernodes not in postorder");
+      luStart_[J + 1] = luStart_[J] + static_cast<long>(nr) * nc + static_cast<long>(nc) * (nr - nc);
+      maxRows = std::max(maxRows, nr);
+    }
+    lu_.assign(static_cast<size_t>(luStart_[ns]), 0.0);
+    front_.resize(static_cast<size_t>(maxRows) * maxRows);
+    work_.resize(maxRows);
+    t_.resize(n_);
+
+    // The children of each supernode and, for each child, where its update rows sit in the parent's front.
+    childStart_.assign(static_cast<size_t>(ns) + 1, 0);
+    for (int J = 0; J < ns; ++J)
+      if (parent_[J] >= 0) ++childStart_[parent_[J] + 1];
+    for (int J = 0; J < ns; ++J) childStart_[J + 1] += childStart_[J];
+    children_.resize(static_cast<size_t>(childStart_[ns]));
+    std::vector<int> fill(childStart_.begin(), childStart_.end() - 1);
+    for (int J = 0; J < ns; ++J)
+      if (parent_[J] >= 0) children_[fill[parent_[J]]++] = J;
+    relStart_.assign(static_cast<size_t>(ns) + 1, 0);
+    for (int J = 0; J < ns; ++J) relStart_[J + 1] = relStart_[J] + (pi_[J + 1] - pi_[J]) - (super_[J + 1] - super_[J]);
+    rel_.resize(static_cast<size_t>(relStart_[ns]));
+    std::vector<int> where(n_, -1);
+    for (int P = 0; P < ns; ++P) {
+      for (int i = pi_[P]; i < pi_[P + 1]; ++i) where[s_[i]] = i - pi_[P];
+      for (int c = childStart_[P]; c < childStart_[P + 1]; ++c) {
+        const int C = children_[c], ncC = super_[C + 1] - super_[C];
+        for (int i = pi_[C] + ncC, r = relStart_[C]; i < pi_[C + 1]; ++i, ++r) {
+          if (where[s_[i]] < 0) throw std::runtime_error("a child's row missing in its parent");
+          rel_[r] = where[s_[i]];
+        }
+      }
+      for (int i = pi_[P]; i < pi_[P + 1]; ++i) where[s_[i]] = -1;
+    }
+    planUpdates();
+  }
+
+  // Where each supernode's update matrix (m x m, m its rows below its columns) waits for its parent: on a
+  // stack, since in a postorder a supernode's children are the last ones pushed when it is reached (checked;
+  // without a postorder each update gets its own place).
+  void planUpdates() {
+    const int ns = static_cast<int>(super_.size()) - 1;
+    updateAt_.assign(ns, 0);
+    std::vector<int> stack;
+    long top = 0, most = 0;
+    bool postorder = true;
+    for (int J = 0; J < ns && postorder; ++J) {
+      const int children = childStart_[J + 1] - childStart_[J];
+      if (static_cast<int>(stack.size()) < children) {
+        postorder = false;
+        break;
+      }
+      for (int c = 0; c < children; ++c)
+        if (stack[stack.size() - children + c] != children_[childStart_[J] + c]) postorder = false;
+      for (int c = 0; c < children && postorder; ++c) {
+        stack.pop_back();
+      }
+      if (children > 0 && postorder) top = updateAt_[children_[childStart_[J]]];
+      const long m = updateRows(J);
+      updateAt_[J] = top;
+      top += m * m;
+      most = std::max(most, top);
+      stack.push_back(J);
+    }
+    if (!postorder) {
+      top = 0;
+      for (int J = 0; J < ns; ++J) {
+        updateAt_[J] = top;
+        top += updateRows(J) * updateRows(J);
+      }
+      most = top;
+    }
+    updates_.assign(static_cast<size_t>(std::max(most, 1L)), 0.0);
+  }
+
+  long updateRows(int J) const { return (pi_[J + 1] - pi_[J]) - (super_[J + 1] - super_[J]); }
+
+  // Where each entry of the pattern goes: the front of the supernode of its (permuted) smaller index, at its
+  // row and column there (column-major, the front's leading dimension its row count).
+  void entries(const SparsePattern& p) {
+    const int ns = static_cast<int>(super_.size()) - 1;
+    std::vector<int> inverse(n_);
+    for (int k = 0; k < n_; ++k) inverse[perm_[k]] = k;
+    std::vector<int> super(static_cast<size_t>(p.nnz())), offset(static_cast<size_t>(p.nnz()));
+    std::vector<int> where(n_, -1);
+    // Row positions within each supernode's row list, looked up per supernode (entries bucketed first).
+    entryStart_.assign(static_cast<size_t>(ns) + 1, 0);
+    for (int j = 0; j < n_; ++j)
+      for (int e = p.colPtr[j]; e < p.colPtr[j + 1]; ++e) {
+        super[e] = colSuper_[std::min(inverse[p.rowIdx[e]], inverse[j])];
+        ++entryStart_[super[e] + 1];
+      }
+    for (int J = 0; J < ns; ++J) entryStart_[J + 1] += entryStart_[J];
+    entrySource_.resize(static_cast<size_t>(p.nnz()));
+    std::vector<int> fill(entryStart_.begin(), entryStart_.end() - 1);
+    for (int j = 0; j < n_; ++j)
+      for (int e = p.colPtr[j]; e < p.colPtr[j + 1]; ++e) entrySource_[fill[super[e]]++] = e;
+    entryOffset_.resize(static_cast<size_t>(p.nnz()));
+    std::vector<int> colOf(static_cast<size_t>(p.nnz()));
+    for (int j = 0; j < n_; ++j)
+      for (int e = p.colPtr[j]; e < p.colPtr[j + 1]; ++e) colOf[e] = j;
+    for (int J = 0; J < ns; ++J) {
+      const int nr = pi_[J + 1] - pi_[J];
+      for (int i = pi_[J]; i < pi_[J + 1]; ++i) where[s_[i]] = i - pi_[J];
+      for (int q = entryStart_[J]; q < entryStart_[J + 1]; ++q) {
+        const int e = entrySource_[q];
+        const int r = where[inverse[p.rowIdx[e]]], c = where[inverse[colOf[e]]];
+        if (r < 0 || c < 0) throw std::runtime_error("an entry outside its supernode's front");
+        entryOffset_[q] = r + c * nr;
+      }
+      for (int i = pi_[J]; i < pi_[J + 1]; ++i) where[s_[i]] = -1;
+    }
+  }
+
+  bool numeric(const double* values) {
+    const int ns = static_cast<int>(super_.size()) - 1;
+    for (int J = 0; J < ns; ++J) {
+      const int nc = super_[J + 1] - super_[J], nr = pi_[J + 1] - pi_[J], m = nr - nc;
+      MatrixMap F(front_.data(), nr, nr);
+      F.setZero();
+      double* f = front_.data();
+      for (int q = entryStart_[J]; q < entryStart_[J + 1]; ++q) f[entryOffset_[q]] += values[entrySource_[q]];
+      for (int c = childStart_[J]; c < childStart_[J + 1]; ++c) {
+        const int C = children_[c];
+        const int mC = (pi_[C + 1] - pi_[C]) - (super_[C + 1] - super_[C]);
+        const int* rel = &rel_[relStart_[C]];
+        const double* u = &updates_[updateAt_[C]];
+        for (int jj = 0; jj < mC; ++jj) {
+          double* col = f + static_cast<long>(rel[jj]) * nr;
+          for (int ii = 0; ii < mC; ++ii) col[rel[ii]] += u[ii + static_cast<long>(jj) * mC];
+        }
+      }
+      if (!partialFactor(f, nr, nc)) return false;
+      if (m > 0) MatrixMap(&updates_[updateAt_[J]], m, m) = F.bottomRightCorner(m, m);
+      double* out = &lu_[luStart_[J]];
+      MatrixMap(out, nr, nc) = F.leftCols(nc);
+      if (m > 0) MatrixMap(out + static_cast<long>(nr) * nc, nc, m) = F.topRightCorner(nc, m);
+    }
+    for (double v : lu_)
+      if (!std::isfinite(v)) return false;
+    return true;
+  }
+
+  // The first nc pivots of the nr x nr front f (column-major), unpivoted, right-looking in panels of
+  // kPanel columns: each panel's diagonal block by loops, then BLAS for the panel's rows and columns below
+  // and to the right (L21 = F21 U11^{-1}, U12 = L11^{-1} F12) and the trailing update F22 - L21 U12, which
+  // for the last panel is the update matrix passed to the parent.
+  static bool partialFactor(double* f, int nr, int nc) {
+    const double one = 1.0, minusOne = -1.0;
+    for (int k0 = 0; k0 < nc; k0 += kPanel) {
+      const int b = std::min(kPanel, nc - k0);
+      double* d = f + k0 + static_cast<long>(k0) * nr;  // the panel's diagonal block
+      for (int k = 0; k < b; ++k) {
+        double* ck = d + static_cast<long>(k) * nr;
+        const double pivot = ck[k];
+        double scale = 0.0;
+        const double* column = f + static_cast<long>(k0 + k) * nr;
+        for (int i = 0; i < nr; ++i) scale = std::max(scale, std::abs(column[i]));
+        if (!(std::abs(pivot) > kPivotFloor * scale)) return false;
+        const double inverse = 1.0 / pivot;
+        for (int i = k + 1; i < b; ++i) ck[i] *= inverse;
+        for (int j = k + 1; j < b; ++j) {
+          double* cj = d + static_cast<long>(j) * nr;
+          const double a = cj[k];
+          for (int i = k + 1; i < b; ++i) cj[i] -= ck[i] * a;
+        }
+      }
+      const int rest = nr - k0 - b;
+      if (rest == 0) continue;
+      double* below = d + b;                            // rows k0 + b .., the panel's columns
+      double* right = d + static_cast<long>(b) * nr;    // the panel's rows, columns k0 + b ..
+      double* trailing = right + b;
+      dtrsm_("R", "U", "N", "N", &rest, &b, &one, d, &nr, below, &nr);
+      dtrsm_("L", "L", "N", "U", &b, &rest, &one, d, &nr, right, &nr);
+      dgemm_("N", "N", &rest, &rest, &b, &minusOne, below, &nr, right, &nr, &one, trailing, &nr);
+    }
+    return true;
+  }
+
+  Ordering ordering_;
+  cholmod_common common_{};
+  const SparsePattern* pattern_ = nullptr;
+  int n_ = 0;
+  std::vector<int> perm_;                   // the fill-reducing ordering: row k of P K P' is row perm_[k] of K
+  std::vector<int> super_, pi_, s_;         // supernodes: first columns, row-list pointers, row lists
+  std::vector<int> colSuper_, parent_;      // supernode of each column, parent of each supernode
+  std::vector<int> childStart_, children_;  // children of each supernode
+  std::vector<int> relStart_, rel_;         // a child's update rows in its parent's front
+  std::vector<int> entryStart_, entrySource_, entryOffset_;  // the pattern's entries, per front
+  std::vector<long> luStart_;               // per supernode: L (nr x nc, U11 above) then U12 (nc x (nr - nc))
+  std::vector<double> lu_;
+  std::vector<double> front_;
+  std::vector<long> updateAt_;              // where each supernode's update matrix waits (planUpdates)
+  std::vector<double> updates_;
+  Eigen::VectorXd work_;
+  std::vector<double> t_;
+  std::unique_ptr<LinearSolver> fallback_;  // KLU, once a pivot failed
+  bool useFallback_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering) {
+  return std::make_unique<SupernodalLu>(ordering);
+}
+
+}  // namespace gcd
