@@ -54,11 +54,18 @@ class SupernodalLu final : public LinearSolver {
     n_ = p.n;
     fallback_.reset();
     useFallback_ = false;
+    if (n_ == 0) {  // nothing to factorise (no CHOLMOD analysis of an empty matrix)
+      super_.assign(1, 0);
+      pi_.assign(1, 0);
+      lu_.clear();
+      return;
+    }
     symbolic(p);
     entries(p);
   }
 
   bool factor(const double* values) override {
+    if (n_ == 0) return true;
     if (!useFallback_ && numeric(values)) return true;
     // A pivot below the floor: KLU from now on for this pattern (its pivots are chosen, not assumed).
     if (!fallback_) {

@@ -203,6 +203,14 @@ TEST(LinearSolver, SupernodalLuFallsBackToKluWithoutAUsablePivot) {
   solver->analyse(m.pattern);
   expectSolves(*solver, m, 14);
   expectSolves(*solver, m, 15);
+  // An empty system (no unknowns) is factorised and solved trivially.
+  SparsePattern empty;
+  empty.upper = false;
+  empty.colPtr.assign(1, 0);
+  solver->analyse(empty);
+  EXPECT_TRUE(solver->factor(nullptr));
+  solver->solve(nullptr, nullptr);
+  EXPECT_EQ(solver->factorNnz(), 0);
 }
 
 }  // namespace
