@@ -300,14 +300,15 @@ class SupernodalLu final : public LinearSolver {
           for (int ii = 0; ii < mC; ++ii) col[rel[ii]] += u[ii + static_cast<long>(jj) * mC];
         }
       }
-      if (!partialFactor(f, nr, nc)) return false;
+      // A non-finite entry (an overflow, or one in K) fails the factorisation: checked here, in cache, on the
+      // factor's columns and rows; the update matrix is checked with its parent's front.
+      if (!partialFactor(f, nr, nc) || !F.leftCols(nc).allFinite() || !F.topRightCorner(nc, m).allFinite())
+        return false;
       if (m > 0) MatrixMap(&updates_[updateAt_[J]], m, m) = F.bottomRightCorner(m, m);
       double* out = &lu_[luStart_[J]];
       MatrixMap(out, nr, nc) = F.leftCols(nc);
       if (m > 0) MatrixMap(out + static_cast<long>(nr) * nc, nc, m) = F.topRightCorner(nc, m);
     }
-    for (double v : lu_)
-      if (!std::isfinite(v)) return false;
     return true;
   }
 
