@@ -1,5 +1,5 @@
-// The --ordering and --lu options of the benchmark tools (gcd-bench, gcd-solve): auto, amd, metis, nesdis;
-// supernodal, klu, umfpack.
+// The --ordering, --cholesky and --lu options of the benchmark tools (gcd-bench, gcd-solve): auto, amd, metis,
+// nesdis; multifrontal, cholmod; supernodal, klu, umfpack.
 #pragma once
 
 #include "solver/SolverSettings.hpp"
@@ -27,6 +27,18 @@ inline const char* orderingName(Ordering o) {
     case Ordering::NestedDissection: return "nesdis";
   }
   return "?";
+}
+
+/// The conic Cholesky named `name` (multifrontal, cholmod), or none for an unknown name.
+inline std::optional<ConicCholesky> parseConicCholesky(const std::string& name) {
+  if (name == "multifrontal") return ConicCholesky::Multifrontal;
+  if (name == "cholmod") return ConicCholesky::Cholmod;
+  return std::nullopt;
+}
+
+/// The option's name of `c`.
+inline const char* conicCholeskyName(ConicCholesky c) {
+  return c == ConicCholesky::Cholmod ? "cholmod" : "multifrontal";
 }
 
 /// The force form's LU named `name` (supernodal, klu, umfpack), or none for an unknown name.

@@ -9,6 +9,7 @@
 //   gcd-bench --dimension 3   spheres (sequential deposition in a box about as high as wide), by default
 //                             1,000 and 5,000 of them
 //   --ordering auto|amd|metis|nesdis: the fill-reducing ordering (CHOLMOD's, the supernodal LU's)
+//   --cholesky multifrontal|cholmod: the conic programs' Cholesky
 //   --lu supernodal|klu|umfpack: the force form's LU (non-associated steps)
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
 //            --dilation NU (non-associated sliding: the force form with a sparse LU), --tangential-compliance EPS,
@@ -43,6 +44,7 @@ struct Options {
   int dimension = 2;
   gcd::Ordering ordering = gcd::Ordering::Auto;
   gcd::ForceFormLu lu = gcd::ForceFormLu::Supernodal;
+  gcd::ConicCholesky cholesky = gcd::ConicCholesky::Multifrontal;
   gcd::TriangulationKind triangulation = gcd::TriangulationKind::Regular;
   int steps = 1;
   unsigned long seed = 7;
@@ -95,6 +97,13 @@ Options parse(int argc, char** argv) {
         std::exit(2);
       }
       o.ordering = *ordering;
+    } else if (arg == "--cholesky") {
+      const std::optional<gcd::ConicCholesky> cholesky = gcd::bench::parseConicCholesky(value());
+      if (!cholesky) {
+        std::fprintf(stderr, "gcd-bench: --cholesky must be multifrontal or cholmod\n");
+        std::exit(2);
+      }
+      o.cholesky = *cholesky;
     } else if (arg == "--lu") {
       const std::optional<gcd::ForceFormLu> lu = gcd::bench::parseForceFormLu(value());
       if (!lu) {
@@ -112,7 +121,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--lu supernodal|klu|umfpack]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky multifrontal|cholmod] [--lu supernodal|klu|umfpack]\n");
       std::exit(2);
     }
   }
@@ -168,7 +177,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       "\"assembly_seconds\": %.6f, \"status\": \"%s\", \"contact_seconds\": %.6f, \"analyse_seconds\": %.6f, "
       "\"all_factorizations_seconds\": %.6f, \"solve_seconds\": %.6f, \"factor_nnz\": %ld, "
       "\"step_over_factorization\": %.2f, \"residual\": %.3e, \"non_edge_pairs\": %ld, "
-      "\"triangulation\": \"%s\", \"ordering\": \"%s\", \"lu\": \"%s\", \"porosity\": %.4f, \"packing_seconds\": %.3f, "
+      "\"triangulation\": \"%s\", \"ordering\": \"%s\", \"cholesky\": \"%s\", \"lu\": \"%s\", \"porosity\": %.4f, \"packing_seconds\": %.3f, "
       "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"rolling_resistance\": %g, "
       "\"flow_rule_residual\": %.3e, \"linear_solves\": %d, \"substitution_seconds\": %.6f, "
       "\"iterations\": %d, \"peak_rss_mb\": %.1f, \"kkt_equilibrium\": %s, \"kkt_cone\": %s, "
@@ -177,7 +186,8 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
       perFactor > 0 ? r.stepSeconds / perFactor : 0.0, r.solve.residual, r.nonEdgePairs,
-      opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", gcd::bench::orderingName(opt.ordering), gcd::bench::forceFormLuName(opt.lu),
+      opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", gcd::bench::orderingName(opt.ordering),
+      gcd::bench::conicCholeskyName(opt.cholesky), gcd::bench::forceFormLuName(opt.lu),
       porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
       r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), jsonNumber(kkt.equilibrium).c_str(),
       jsonNumber(kkt.cone).c_str(), jsonNumber(kkt.penetration).c_str(), jsonNumber(kkt.complementarity).c_str(),
@@ -197,6 +207,7 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   settings.splitAlmostSolved = opt.splitAlmostSolved;
   settings.solver.ordering = opt.ordering;
   settings.solver.forceFormLu = opt.lu;
+  settings.solver.conicCholesky = opt.cholesky;
   return settings;
 }
 

@@ -2,11 +2,12 @@
 // one JSON line: status, iterations, objective, residual, seconds, factorizations, factorization_seconds,
 // stalled, solves, substitution_seconds, analyse_seconds, factor_nnz (of the last factorisation: L, or L + U).
 //
-//   gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] [--lu supernodal|klu|umfpack]
-//             [--write-solution OUT.json] [--history]
+//   gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] [--cholesky multifrontal|cholmod]
+//             [--lu supernodal|klu|umfpack] [--write-solution OUT.json] [--history]
 //
 // --ordering replaces the file's fill-reducing ordering (of CHOLMOD and of the supernodal LU);
-// --lu chooses the force form's LU (default supernodal; klu and umfpack, SuiteSparse's, for comparison);
+// --cholesky chooses the conic programs' Cholesky (default multifrontal; cholmod, SuiteSparse's, for comparison),
+// --lu the force form's LU (default supernodal; klu and umfpack, SuiteSparse's, for comparison);
 // --tolerance replaces the file's tolerance (and raises its acceptable tolerance to at least T);
 // --history adds the residual at the start of every iteration and the step length taken in each; exit status 0 when the problem was read
 // and solved or not (the status says which), 2 for bad usage or a bad file.
@@ -26,7 +27,8 @@ namespace {
 [[noreturn]] void usage() {
   std::fprintf(stderr,
                "usage: gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] "
-               "[--lu supernodal|klu|umfpack] [--write-solution OUT.json] [--history]\n");
+               "[--cholesky multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--write-solution OUT.json] "
+               "[--history]\n");
   std::exit(2);
 }
 
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
   bool history = false;
   std::optional<gcd::Ordering> ordering;
   std::optional<gcd::ForceFormLu> lu;
+  std::optional<gcd::ConicCholesky> cholesky;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--tolerance" && a + 1 < argc) {
@@ -49,6 +52,9 @@ int main(int argc, char** argv) {
     } else if (arg == "--ordering" && a + 1 < argc) {
       ordering = gcd::bench::parseOrdering(argv[++a]);
       if (!ordering) usage();
+    } else if (arg == "--cholesky" && a + 1 < argc) {
+      cholesky = gcd::bench::parseConicCholesky(argv[++a]);
+      if (!cholesky) usage();
     } else if (arg == "--lu" && a + 1 < argc) {
       lu = gcd::bench::parseForceFormLu(argv[++a]);
       if (!lu) usage();
@@ -69,6 +75,7 @@ int main(int argc, char** argv) {
     }
     if (ordering) stored.settings.ordering = *ordering;
     if (lu) stored.settings.forceFormLu = *lu;
+    if (cholesky) stored.settings.conicCholesky = *cholesky;
     const auto t0 = std::chrono::steady_clock::now();
     const gcd::StoredSolve out = gcd::solveStored(stored);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

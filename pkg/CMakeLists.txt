@@ -24,7 +24,7 @@ add_library(gcd_core STATIC
   solver/ReducedMatrix.cpp
   solver/SecondOrderCone.cpp
   solver/SolverSettings.cpp
-  solver/SupernodalLu.cpp
+  solver/Multifrontal.cpp
   solver/UmfpackSolver.cpp
   util/Packing.cpp
   util/SpherePacking.cpp

@@ -11,10 +11,20 @@ namespace {
 // (scaled) accuracy.
 constexpr double kCertificate = 1e-6;
 
+// The conic programs' Cholesky (SolverSettings::conicCholesky). Measured per factorisation on gcd-bench's
+// stored settled-deposit steps (gcd-solve --cholesky, one session, the same iterations), multifrontal /
+// CHOLMOD: 1,500 discs 2.1 / 4.0 ms, 10,000 discs 16 / 25 ms, 26,000 discs 58-61 / 83-84 ms, 3D 5,000
+// spheres 0.269 / 0.263 s; the triangular solves within 2 % of each other.
+std::unique_ptr<LinearSolver> makeConicCholesky(const SolverSettings& settings) {
+  if (settings.dense) return makeDenseSolver();
+  if (settings.conicCholesky == ConicCholesky::Cholmod) return makeCholmodSolver(settings.ordering);
+  return makeMultifrontalCholeskySolver(settings.ordering);
+}
+
 }  // namespace
 
 ConicKkt::ConicKkt(const SolverSettings& settings)
-    : settings_(settings), linear_(settings.dense ? makeDenseSolver() : makeCholmodSolver(settings.ordering)) {}
+    : settings_(settings), linear_(makeConicCholesky(settings)) {}
 
 void ConicKkt::bind(const ConicProblem& problem, Eigen::VectorXd& y) {
   pb_ = &problem;

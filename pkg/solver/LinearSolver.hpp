@@ -54,6 +54,9 @@ std::unique_ptr<LinearSolver> makeKluSolver();
 /// the given ordering; a factorisation with a pivot below its floor is redone by KLU, as are the later ones
 /// of the same pattern. For unsymmetric matrices with a symmetric pattern and a strong diagonal.
 std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering = Ordering::Auto);
+/// Multifrontal supernodal Cholesky L L' on CHOLMOD's supernodal analysis (the same code as the LU, on the
+/// upper triangle of a symmetric positive definite matrix).
+std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering = Ordering::Auto);
 /// Dense Cholesky (Eigen LLT): the reference path for tests.
 std::unique_ptr<LinearSolver> makeDenseSolver();
 

@@ -38,7 +38,8 @@ bool operator==(const SolverSettings& a, const SolverSettings& b) {
          a.stepFraction == b.stepFraction && a.regularization == b.regularization &&
          a.dualRegularization == b.dualRegularization && a.predictorCorrector == b.predictorCorrector &&
          a.centralityCorrectors == b.centralityCorrectors && a.divergenceBound == b.divergenceBound &&
-         a.dense == b.dense && a.ordering == b.ordering && a.forceFormLu == b.forceFormLu;
+         a.dense == b.dense && a.ordering == b.ordering && a.conicCholesky == b.conicCholesky &&
+         a.forceFormLu == b.forceFormLu;
 }
 
 }  // namespace gcd

@@ -3,13 +3,19 @@
 
 namespace gcd {
 
-/// Fill-reducing ordering of the sparse factorisations: CHOLMOD's Cholesky of the conic programs and the
-/// supernodal LU of the force form (ForceFormLu::Supernodal).
+/// Fill-reducing ordering of the sparse factorisations (CHOLMOD's analysis, for the Cholesky of the conic
+/// programs and the LU of the force form).
 enum class Ordering {
   Auto,              ///< AMD below 30,000 unknowns; AMD and METIS above, the one with less fill kept
   Amd,               ///< approximate minimum degree
   Metis,             ///< METIS nested dissection of the graph of K
   NestedDissection,  ///< CHOLMOD's own nested dissection (METIS-based, constrained minimum degree within)
+};
+
+/// The sparse Cholesky factorisation of the conic programs' reduced matrix (ConicKkt).
+enum class ConicCholesky {
+  Multifrontal,  ///< gcd's multifrontal supernodal Cholesky on CHOLMOD's analysis (the ordering above)
+  Cholmod,       ///< SuiteSparse CHOLMOD's own numeric factorisation, for comparison
 };
 
 /// The sparse LU of the force form's unsymmetric reduced matrix (LcpKkt).
@@ -61,9 +67,11 @@ struct SolverSettings {
   double divergenceBound = 1e10;
   /// Use the dense Cholesky path instead of CHOLMOD (for tests and small problems only).
   bool dense = false;
-  /// Ordering of the sparse factorisations (CHOLMOD's, and the force form's supernodal LU).
+  /// Ordering of the sparse factorisations.
   Ordering ordering = Ordering::Auto;
-  /// The force form's LU. Not stored with a problem (docs/problem-format.md): a replay uses the default.
+  /// The conic programs' Cholesky and the force form's LU. Not stored with a problem
+  /// (docs/problem-format.md): a replay uses the defaults.
+  ConicCholesky conicCholesky = ConicCholesky::Multifrontal;
   ForceFormLu forceFormLu = ForceFormLu::Supernodal;
 };
 

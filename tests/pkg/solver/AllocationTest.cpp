@@ -1,7 +1,7 @@
 // The interior-point loop allocates nothing (InteriorPointSolver.hpp): the heap allocations of a solve do
-// not depend on how many iterations it takes, beyond those the linear solver makes inside its own calls
-// (CHOLMOD's solves; its numeric factorisation of the K CholmodSolver hands it already permuted allocates
-// nothing, as KLU's refactorisation).
+// not depend on how many iterations it takes — with gcd's multifrontal Cholesky and supernodal LU (the
+// defaults) none at all, with CHOLMOD none beyond those it makes inside its own solves (its numeric
+// factorisation of the K CholmodSolver hands it already permuted allocates nothing).
 // malloc, calloc and realloc are counted by interposition (glibc's __libc_* entry points), which is why
 // this test is an executable of its own.
 #include "TestScenes.hpp"
@@ -51,8 +51,9 @@ struct Counted {
 // Heap allocations of a solve of `pb` by a solver that has solved it once already (its pattern and
 // factorisation workspaces exist), and the solve's statistics.
 template <class Problem, class Solution>
-Counted countedSolve(const Problem& pb, double tolerance) {
+Counted countedSolve(const Problem& pb, double tolerance, ConicCholesky cholesky = ConicCholesky::Multifrontal) {
   SolverSettings s;
+  s.conicCholesky = cholesky;
   s.tolerance = tolerance;
   s.acceptableTolerance = std::max(s.acceptableTolerance, tolerance);
   InteriorPointSolver solver(s);
@@ -105,13 +106,22 @@ Programs step(double nu) {
 
 TEST(Allocation, ConicLoopAllocatesNothing) {
   const Programs p = step(-1.0);
+  const Counted loose = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-3);
+  const Counted tight = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-10);
+  ASSERT_GE(tight.info.iterations, loose.info.iterations + 4);  // solves of different lengths
+  EXPECT_EQ(tight.allocations, loose.allocations)
+      << loose.info.iterations << " and " << tight.info.iterations << " iterations";
+}
+
+TEST(Allocation, ConicLoopWithCholmodAllocatesOnlyInCholmodsSolves) {
+  const Programs p = step(-1.0);
   // The difference is CHOLMOD's own allocations in the extra solves; its factorisations allocate nothing
   // (before CholmodSolver permuted K itself, cholmod_factorize made two transposed copies of it each time).
   const auto [perFactor, perSolve] = cholmodAllocations();
   EXPECT_EQ(perFactor, 0) << "CHOLMOD's simplicial factorisation of the pre-permuted K allocates";
-  const Counted loose = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-3);
-  const Counted tight = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-10);
-  ASSERT_GE(tight.info.iterations, loose.info.iterations + 4);  // solves of different lengths
+  const Counted loose = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-3, ConicCholesky::Cholmod);
+  const Counted tight = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-10, ConicCholesky::Cholmod);
+  ASSERT_GE(tight.info.iterations, loose.info.iterations + 4);
   const long library = perFactor * (tight.info.factorizations - loose.info.factorizations) +
                        perSolve * (tight.info.solves - loose.info.solves);
   EXPECT_EQ(tight.allocations - loose.allocations, library)

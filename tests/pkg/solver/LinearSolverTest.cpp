@@ -58,11 +58,69 @@ void expectSolves(LinearSolver& solver, const Sparse& m, unsigned seed) {
   EXPECT_GT(solver.factorNnz(), 0);
 }
 
+// The upper triangle of a 3D grid Laplacian on side^3 unknowns (7-point stencil, large supernodes):
+// off-diagonal -1 (the j-neighbour's -1 - skew * i) and diagonal `diagonal` (+ 0.002 skew j), column by column.
+struct Grid {
+  SparsePattern pattern;
+  std::vector<double> values;
+};
+
+Grid gridLaplacian(int side, double diagonal, double skew) {
+  auto id = [side](int i, int j, int k) { return (k * side + j) * side + i; };
+  Grid g;
+  g.pattern.n = side * side * side;
+  g.pattern.colPtr.assign(1, 0);
+  for (int k = 0; k < side; ++k)
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i) {  // column id(i, j, k): its lower neighbours, then the diagonal
+        if (k > 0) g.pattern.rowIdx.push_back(id(i, j, k - 1)), g.values.push_back(-1.0);
+        if (j > 0) g.pattern.rowIdx.push_back(id(i, j - 1, k)), g.values.push_back(-1.0 - skew * i);
+        if (i > 0) g.pattern.rowIdx.push_back(id(i - 1, j, k)), g.values.push_back(-1.0);
+        g.pattern.rowIdx.push_back(id(i, j, k));
+        g.values.push_back(diagonal + 2 * skew * j);
+        g.pattern.colPtr.push_back(static_cast<int>(g.pattern.rowIdx.size()));
+      }
+  return g;
+}
+
 TEST(LinearSolver, CholmodSolvesSymmetricPositiveDefinite) {
   const Sparse m = makeMatrix(200, true, 1, 0.5);
-  auto solver = makeCholmodSolver();
-  solver->analyse(m.pattern);
-  expectSolves(*solver, m, 2);
+  using Make = std::unique_ptr<LinearSolver> (*)();
+  for (Make make : {Make([] { return makeCholmodSolver(); }), Make([] { return makeMultifrontalCholeskySolver(); })}) {
+    auto solver = make();
+    solver->analyse(m.pattern);
+    expectSolves(*solver, m, 2);
+  }
+}
+
+// The multifrontal Cholesky on a 3D grid Laplacian (large fronts: several panels per supernode, update
+// matrices passed up a deep tree), in each ordering, against CHOLMOD's solution; and a matrix that is not
+// positive definite fails.
+TEST(LinearSolver, MultifrontalCholeskyMatchesCholmod) {
+  const int side = 16, n = side * side * side;
+  const Grid grid = gridLaplacian(side, 6.01, 0.001);
+  const SparsePattern& pattern = grid.pattern;
+  const std::vector<double>& values = grid.values;
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+  Eigen::VectorXd reference(n);
+  auto cholmod = makeCholmodSolver();
+  cholmod->analyse(pattern);
+  ASSERT_TRUE(cholmod->factor(values.data()));
+  cholmod->solve(b.data(), reference.data());
+  for (Ordering ordering : {Ordering::Auto, Ordering::Amd, Ordering::Metis, Ordering::NestedDissection}) {
+    auto solver = makeMultifrontalCholeskySolver(ordering);
+    solver->analyse(pattern);
+    ASSERT_TRUE(solver->factor(values.data()));
+    Eigen::VectorXd x(n);
+    solver->solve(b.data(), x.data());
+    EXPECT_LT((x - reference).lpNorm<Eigen::Infinity>(), 1e-11 * reference.lpNorm<Eigen::Infinity>());
+    EXPECT_GT(solver->factorNnz(), static_cast<long>(pattern.rowIdx.size()));
+  }
+  std::vector<double> indefinite = values;
+  indefinite[pattern.colPtr[n / 2 + 1] - 1] = -1.0;  // a negative diagonal entry
+  auto solver = makeMultifrontalCholeskySolver();
+  solver->analyse(pattern);
+  EXPECT_FALSE(solver->factor(indefinite.data()));
 }
 
 // Threads of this process (Linux: the entries of /proc/self/task).
@@ -82,21 +140,9 @@ int threadCount() {
 // solve accurately.
 TEST(LinearSolver, CholmodSupernodalFactorisationStartsNoThreads) {
   const int side = 28, n = side * side * side;
-  auto id = [side](int i, int j, int k) { return (k * side + j) * side + i; };
-  SparsePattern pattern;
-  pattern.n = n;
-  pattern.colPtr.assign(1, 0);
-  std::vector<double> values;
-  for (int k = 0; k < side; ++k)
-    for (int j = 0; j < side; ++j)
-      for (int i = 0; i < side; ++i) {  // column id(i, j, k): its lower neighbours, then the diagonal
-        if (k > 0) pattern.rowIdx.push_back(id(i, j, k - 1)), values.push_back(-1.0);
-        if (j > 0) pattern.rowIdx.push_back(id(i, j - 1, k)), values.push_back(-1.0);
-        if (i > 0) pattern.rowIdx.push_back(id(i - 1, j, k)), values.push_back(-1.0);
-        pattern.rowIdx.push_back(id(i, j, k));
-        values.push_back(6.5);
-        pattern.colPtr.push_back(static_cast<int>(pattern.rowIdx.size()));
-      }
+  const Grid grid = gridLaplacian(side, 6.5, 0.0);
+  const SparsePattern& pattern = grid.pattern;
+  const std::vector<double>& values = grid.values;
   const int before = threadCount();
   ASSERT_GT(before, 0);
   auto solver = makeCholmodSolver(Ordering::Metis);

@@ -30,6 +30,12 @@ void dgemm_(const char* transa, const char* transb, const int* m, const int* n, 
             const int* ldc);
 void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
             const double* alpha, const double* a, const int* lda, double* b, const int* ldb);
+void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n, const double* a, const int* lda,
+            double* x, const int* incx);
+void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a, const int* lda,
+            const double* x, const int* incx, const double* beta, double* y, const int* incy);
+void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha, const double* a,
+            const int* lda, const double* beta, double* c, const int* ldc);
 }
 
 namespace gcd {
@@ -41,15 +47,21 @@ constexpr int kPanel = 32;             // columns per panel of a front's partial
 using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
 using MatrixMap = Eigen::Map<Matrix>;
 
-class SupernodalLu final : public LinearSolver {
+class Multifrontal final : public LinearSolver {
  public:
-  explicit SupernodalLu(Ordering ordering) : ordering_(ordering) { cholmod_start(&common_); }
-  ~SupernodalLu() override { cholmod_finish(&common_); }
-  SupernodalLu(const SupernodalLu&) = delete;
-  SupernodalLu& operator=(const SupernodalLu&) = delete;
+  /// symmetric: the Cholesky factorisation L L' of a symmetric positive definite matrix given by its upper
+  /// triangle; else the unpivoted LU of a matrix given whole, whose pattern is symmetric.
+  Multifrontal(Ordering ordering, bool symmetric) : ordering_(ordering), symmetric_(symmetric) {
+    cholmod_start(&common_);
+  }
+  ~Multifrontal() override { cholmod_finish(&common_); }
+  Multifrontal(const Multifrontal&) = delete;
+  Multifrontal& operator=(const Multifrontal&) = delete;
 
   void analyse(const SparsePattern& p) override {
-    if (p.upper) throw std::logic_error("the supernodal LU needs the whole pattern");
+    if (p.upper != symmetric_)
+      throw std::logic_error(symmetric_ ? "the multifrontal Cholesky needs the upper triangle"
+                                        : "the supernodal LU needs the whole pattern");
     pattern_ = &p;
     n_ = p.n;
     fallback_.reset();
@@ -66,6 +78,7 @@ class SupernodalLu final : public LinearSolver {
 
   bool factor(const double* values) override {
     if (n_ == 0) return true;
+    if (symmetric_) return numeric(values);  // false: not numerically positive definite
     if (!useFallback_ && numeric(values)) return true;
     // A pivot below the floor: KLU from now on for this pattern (its pivots are chosen, not assumed).
     if (!fallback_) {
@@ -89,31 +102,37 @@ class SupernodalLu final : public LinearSolver {
     }
     for (int k = 0; k < n_; ++k) t_[k] = b[perm_[k]];
     const int ns = static_cast<int>(super_.size()) - 1;
-    // Forward: L (unit diagonal) column block by column block.
+    const int inc = 1;
+    const double one = 1.0, minusOne = -1.0, zero = 0.0;
+    const char* diag = symmetric_ ? "N" : "U";
+    // Forward: L (unit diagonal for the LU) column block by column block.
     for (int J = 0; J < ns; ++J) {
       const int k0 = super_[J], nc = super_[J + 1] - k0, nr = pi_[J + 1] - pi_[J], m = nr - nc;
       const double* L = &lu_[luStart_[J]];
-      Eigen::Map<Eigen::VectorXd> xc(&t_[k0], nc);
-      const MatrixMap block(const_cast<double*>(L), nr, nc);
-      block.topRows(nc).triangularView<Eigen::UnitLower>().solveInPlace(xc);
+      double* xc = &t_[k0];
+      dtrsv_("L", "N", diag, &nc, L, &nr, xc, &inc);
       if (m == 0) continue;
-      work_.head(m).noalias() = block.bottomRows(m) * xc;
+      dgemv_("N", &m, &nc, &one, L + nc, &nr, xc, &inc, &zero, work_.data(), &inc);
       const int* rows = &s_[pi_[J] + nc];
       for (int i = 0; i < m; ++i) t_[rows[i]] -= work_[i];
     }
-    // Back: U, in reverse.
+    // Back: U (L' for the Cholesky), in reverse.
     for (int J = ns - 1; J >= 0; --J) {
       const int k0 = super_[J], nc = super_[J + 1] - k0, nr = pi_[J + 1] - pi_[J], m = nr - nc;
       const double* L = &lu_[luStart_[J]];
-      Eigen::Map<Eigen::VectorXd> xc(&t_[k0], nc);
+      double* xc = &t_[k0];
       if (m > 0) {
         const int* rows = &s_[pi_[J] + nc];
         for (int i = 0; i < m; ++i) work_[i] = t_[rows[i]];
-        const MatrixMap u12(const_cast<double*>(L) + static_cast<long>(nr) * nc, nc, m);
-        xc.noalias() -= u12 * work_.head(m);
+        if (symmetric_)
+          dgemv_("T", &m, &nc, &minusOne, L + nc, &nr, work_.data(), &inc, &one, xc, &inc);
+        else
+          dgemv_("N", &nc, &m, &minusOne, L + static_cast<long>(nr) * nc, &nc, work_.data(), &inc, &one, xc, &inc);
       }
-      const MatrixMap block(const_cast<double*>(L), nr, nc);
-      block.topRows(nc).triangularView<Eigen::Upper>().solveInPlace(xc);
+      if (symmetric_)
+        dtrsv_("L", "T", "N", &nc, L, &nr, xc, &inc);
+      else
+        dtrsv_("U", "N", "N", &nc, L, &nr, xc, &inc);
     }
     for (int k = 0; k < n_; ++k) x[perm_[k]] = t_[k];  // b is read already: x may alias it
   }
@@ -170,7 +189,7 @@ class SupernodalLu final : public LinearSolver {
       std::sort(s_.begin() + pi_[J] + nc, s_.begin() + pi_[J + 1]);
       if (nr > nc) parent_[J] = colSuper_[s_[pi_[J] + nc]];
       if (parent_[J] >= 0 && parent_[J] <= J) throw std::runtime_error("supernodes not in postorder");
-      luStart_[J + 1] = luStart_[J] + static_cast<long>(nr) * nc + static_cast<long>(nc) * (nr - nc);
+      luStart_[J + 1] = luStart_[J] + static_cast<long>(nr) * nc + (symmetric_ ? 0L : static_cast<long>(nc) * (nr - nc));
       maxRows = std::max(maxRows, nr);
     }
     lu_.assign(static_cast<size_t>(luStart_[ns]), 0.0);
@@ -274,8 +293,9 @@ class SupernodalLu final : public LinearSolver {
       for (int i = pi_[J]; i < pi_[J + 1]; ++i) where[s_[i]] = i - pi_[J];
       for (int q = entryStart_[J]; q < entryStart_[J + 1]; ++q) {
         const int e = entrySource_[q];
-        const int r = where[inverse[p.rowIdx[e]]], c = where[inverse[colOf[e]]];
+        int r = where[inverse[p.rowIdx[e]]], c = where[inverse[colOf[e]]];
         if (r < 0 || c < 0) throw std::runtime_error("an entry outside its supernode's front");
+        if (symmetric_ && r < c) std::swap(r, c);  // the front's lower triangle
         entryOffset_[q] = r + c * nr;
       }
       for (int i = pi_[J]; i < pi_[J + 1]; ++i) where[s_[i]] = -1;
@@ -297,17 +317,21 @@ class SupernodalLu final : public LinearSolver {
         const double* u = &updates_[updateAt_[C]];
         for (int jj = 0; jj < mC; ++jj) {
           double* col = f + static_cast<long>(rel[jj]) * nr;
-          for (int ii = 0; ii < mC; ++ii) col[rel[ii]] += u[ii + static_cast<long>(jj) * mC];
+          for (int ii = symmetric_ ? jj : 0; ii < mC; ++ii) col[rel[ii]] += u[ii + static_cast<long>(jj) * mC];
         }
       }
       // A non-finite entry (an overflow, or one in K) fails the factorisation: checked here, in cache, on the
       // factor's columns and rows; the update matrix is checked with its parent's front.
-      if (!partialFactor(f, nr, nc) || !F.leftCols(nc).allFinite() || !F.topRightCorner(nc, m).allFinite())
+      if (symmetric_) {
+        if (!partialCholesky(f, nr, nc) || !F.leftCols(nc).allFinite()) return false;
+      } else if (!partialFactor(f, nr, nc) || !F.leftCols(nc).allFinite() ||
+                 !F.topRightCorner(nc, m).allFinite()) {
         return false;
+      }
       if (m > 0) MatrixMap(&updates_[updateAt_[J]], m, m) = F.bottomRightCorner(m, m);
       double* out = &lu_[luStart_[J]];
       MatrixMap(out, nr, nc) = F.leftCols(nc);
-      if (m > 0) MatrixMap(out + static_cast<long>(nr) * nc, nc, m) = F.topRightCorner(nc, m);
+      if (!symmetric_ && m > 0) MatrixMap(out + static_cast<long>(nr) * nc, nc, m) = F.topRightCorner(nc, m);
     }
     return true;
   }
@@ -348,7 +372,38 @@ class SupernodalLu final : public LinearSolver {
     return true;
   }
 
+  // The same for the Cholesky factorisation, on the front's lower triangle: each panel's diagonal block by
+  // loops (a pivot that is not positive: not positive definite), then L21 = F21 L11^{-T} and the trailing
+  // update F22 - L21 L21' (its lower triangle).
+  static bool partialCholesky(double* f, int nr, int nc) {
+    const double one = 1.0, minusOne = -1.0;
+    for (int k0 = 0; k0 < nc; k0 += kPanel) {
+      const int b = std::min(kPanel, nc - k0);
+      double* d = f + k0 + static_cast<long>(k0) * nr;
+      for (int k = 0; k < b; ++k) {
+        double* ck = d + static_cast<long>(k) * nr;
+        if (!(ck[k] > 0.0)) return false;
+        const double root = std::sqrt(ck[k]), inverse = 1.0 / root;
+        ck[k] = root;
+        for (int i = k + 1; i < b; ++i) ck[i] *= inverse;
+        for (int j = k + 1; j < b; ++j) {
+          double* cj = d + static_cast<long>(j) * nr;
+          const double a = ck[j];
+          for (int i = j; i < b; ++i) cj[i] -= ck[i] * a;
+        }
+      }
+      const int rest = nr - k0 - b;
+      if (rest == 0) continue;
+      double* below = d + b;
+      double* trailing = d + b + static_cast<long>(b) * nr;
+      dtrsm_("R", "L", "T", "N", &rest, &b, &one, d, &nr, below, &nr);
+      dsyrk_("L", "N", &rest, &b, &minusOne, below, &nr, &one, trailing, &nr);
+    }
+    return true;
+  }
+
   Ordering ordering_;
+  bool symmetric_;
   cholmod_common common_{};
   const SparsePattern* pattern_ = nullptr;
   int n_ = 0;
@@ -372,7 +427,11 @@ class SupernodalLu final : public LinearSolver {
 }  // namespace
 
 std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering) {
-  return std::make_unique<SupernodalLu>(ordering);
+  return std::make_unique<Multifrontal>(ordering, false);
+}
+
+std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering) {
+  return std::make_unique<Multifrontal>(ordering, true);
 }
 
 }  // namespace gcd
