@@ -1,5 +1,5 @@
 // The --ordering, --cholesky and --lu options of the benchmark tools (gcd-bench, gcd-solve): auto, amd, metis,
-// nesdis; multifrontal, cholmod; supernodal, klu, umfpack.
+// nesdis; auto, multifrontal, cholmod; supernodal, klu, umfpack.
 #pragma once
 
 #include "solver/SolverSettings.hpp"
@@ -29,8 +29,9 @@ inline const char* orderingName(Ordering o) {
   return "?";
 }
 
-/// The conic Cholesky named `name` (multifrontal, cholmod), or none for an unknown name.
+/// The conic Cholesky named `name` (auto, multifrontal, cholmod), or none for an unknown name.
 inline std::optional<ConicCholesky> parseConicCholesky(const std::string& name) {
+  if (name == "auto") return ConicCholesky::Auto;
   if (name == "multifrontal") return ConicCholesky::Multifrontal;
   if (name == "cholmod") return ConicCholesky::Cholmod;
   return std::nullopt;
@@ -38,7 +39,12 @@ inline std::optional<ConicCholesky> parseConicCholesky(const std::string& name) 
 
 /// The option's name of `c`.
 inline const char* conicCholeskyName(ConicCholesky c) {
-  return c == ConicCholesky::Cholmod ? "cholmod" : "multifrontal";
+  switch (c) {
+    case ConicCholesky::Auto: return "auto";
+    case ConicCholesky::Multifrontal: return "multifrontal";
+    case ConicCholesky::Cholmod: return "cholmod";
+  }
+  return "?";
 }
 
 /// The force form's LU named `name` (supernodal, klu, umfpack), or none for an unknown name.

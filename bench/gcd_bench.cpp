@@ -9,7 +9,7 @@
 //   gcd-bench --dimension 3   spheres (sequential deposition in a box about as high as wide), by default
 //                             1,000 and 5,000 of them
 //   --ordering auto|amd|metis|nesdis: the fill-reducing ordering (CHOLMOD's, the supernodal LU's)
-//   --cholesky multifrontal|cholmod: the conic programs' Cholesky
+//   --cholesky auto|multifrontal|cholmod: the conic programs' Cholesky
 //   --lu supernodal|klu|umfpack: the force form's LU (non-associated steps)
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
 //            --dilation NU (non-associated sliding: the force form with a sparse LU), --tangential-compliance EPS,
@@ -44,7 +44,7 @@ struct Options {
   int dimension = 2;
   gcd::Ordering ordering = gcd::Ordering::Auto;
   gcd::ForceFormLu lu = gcd::ForceFormLu::Supernodal;
-  gcd::ConicCholesky cholesky = gcd::ConicCholesky::Multifrontal;
+  gcd::ConicCholesky cholesky = gcd::ConicCholesky::Auto;
   gcd::TriangulationKind triangulation = gcd::TriangulationKind::Regular;
   int steps = 1;
   unsigned long seed = 7;
@@ -100,7 +100,7 @@ Options parse(int argc, char** argv) {
     } else if (arg == "--cholesky") {
       const std::optional<gcd::ConicCholesky> cholesky = gcd::bench::parseConicCholesky(value());
       if (!cholesky) {
-        std::fprintf(stderr, "gcd-bench: --cholesky must be multifrontal or cholmod\n");
+        std::fprintf(stderr, "gcd-bench: --cholesky must be auto, multifrontal or cholmod\n");
         std::exit(2);
       }
       o.cholesky = *cholesky;
@@ -121,7 +121,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky multifrontal|cholmod] [--lu supernodal|klu|umfpack]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack]\n");
       std::exit(2);
     }
   }

@@ -2,11 +2,11 @@
 // one JSON line: status, iterations, objective, residual, seconds, factorizations, factorization_seconds,
 // stalled, solves, substitution_seconds, analyse_seconds, factor_nnz (of the last factorisation: L, or L + U).
 //
-//   gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] [--cholesky multifrontal|cholmod]
+//   gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod]
 //             [--lu supernodal|klu|umfpack] [--write-solution OUT.json] [--history]
 //
 // --ordering replaces the file's fill-reducing ordering (of CHOLMOD and of the supernodal LU);
-// --cholesky chooses the conic programs' Cholesky (default multifrontal; cholmod, SuiteSparse's, for comparison),
+// --cholesky chooses the conic programs' Cholesky (default auto: multifrontal in 2D, CHOLMOD with cones),
 // --lu the force form's LU (default supernodal; klu and umfpack, SuiteSparse's, for comparison);
 // --tolerance replaces the file's tolerance (and raises its acceptable tolerance to at least T);
 // --history adds the residual at the start of every iteration and the step length taken in each; exit status 0 when the problem was read
@@ -27,7 +27,7 @@ namespace {
 [[noreturn]] void usage() {
   std::fprintf(stderr,
                "usage: gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] "
-               "[--cholesky multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--write-solution OUT.json] "
+               "[--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--write-solution OUT.json] "
                "[--history]\n");
   std::exit(2);
 }

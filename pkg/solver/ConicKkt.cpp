@@ -12,21 +12,33 @@ namespace {
 constexpr double kCertificate = 1e-6;
 
 // The conic programs' Cholesky (SolverSettings::conicCholesky). Measured per factorisation on gcd-bench's
-// stored settled-deposit steps (gcd-solve --cholesky, one session, the same iterations), multifrontal /
-// CHOLMOD: 1,500 discs 2.1 / 4.0 ms, 10,000 discs 16 / 25 ms, 26,000 discs 58-61 / 83-84 ms, 3D 5,000
-// spheres 0.269 / 0.263 s; the triangular solves within 2 % of each other.
-std::unique_ptr<LinearSolver> makeConicCholesky(const SolverSettings& settings) {
+// settled deposits (--cholesky, one session, the same iterations), multifrontal / CHOLMOD: 1,000 discs 1.0 /
+// 1.8 ms, 4,000 4.1 / 7.3 ms, 16,000 27 / 38 ms, 26,000 53 / 70 ms, 64,000 0.21 / 0.25 s, 100,000 0.46 /
+// 0.54 s; 3D 1,000 spheres 12.6 / 13.0 ms, 5,000 0.244 / 0.239 s, 20,000 4.2 / 3.4 s (and 1.47 / 1.10 GB):
+// dense 2D fronts favour one dsyrk per panel, CHOLMOD's left-looking updates the large 3D supernodes.
+std::unique_ptr<LinearSolver> makeConicCholesky(const SolverSettings& settings, bool cones) {
   if (settings.dense) return makeDenseSolver();
-  if (settings.conicCholesky == ConicCholesky::Cholmod) return makeCholmodSolver(settings.ordering);
-  return makeMultifrontalCholeskySolver(settings.ordering);
+  const bool cholmod = settings.conicCholesky == ConicCholesky::Cholmod ||
+                       (settings.conicCholesky == ConicCholesky::Auto && cones);
+  return cholmod ? makeCholmodSolver(settings.ordering) : makeMultifrontalCholeskySolver(settings.ordering);
+}
+
+bool hasSecondOrderCones(const ConicProblem& problem) {
+  return std::find(problem.cone.begin(), problem.cone.end(), ConeKind::SecondOrderCone) != problem.cone.end();
 }
 
 }  // namespace
 
 ConicKkt::ConicKkt(const SolverSettings& settings)
-    : settings_(settings), linear_(makeConicCholesky(settings)) {}
+    : settings_(settings), linear_(makeConicCholesky(settings, false)) {}
 
 void ConicKkt::bind(const ConicProblem& problem, Eigen::VectorXd& y) {
+  const bool cones = hasSecondOrderCones(problem);
+  if (settings_.conicCholesky == ConicCholesky::Auto && !settings_.dense && cones != cones_) {
+    linear_ = makeConicCholesky(settings_, cones);
+    cones_ = cones;
+    K_ = ReducedMatrix();  // the new solver has no symbolic analysis yet
+  }
   pb_ = &problem;
   y_ = &y;
 }

@@ -4,7 +4,7 @@
 //     Newton       [H  A'; A  -W^2] (dy, dz) = (-r_d, -r_p + W (lambda \ d)),   ds = -r_p - A dy,
 //
 // solved through the reduced matrix K = H + sum_b A_b' (W_b^2 + rho I)^{-1} A_b (symmetric positive definite,
-// one Cholesky per iteration: CHOLMOD, or dense for tests), each block's term written by its cone
+// one Cholesky per iteration: SolverSettings::conicCholesky, or dense for tests), each block's term written by its cone
 // (Cone::addReduced) through the index map of ReducedMatrix. The factorised matrix carries the dual
 // regularisation rho and the static regularisation of K's diagonal; iterative refinement on the augmented
 // system, not the reduced one, removes their effect and keeps the error in dz free of the W^{-2} factors that
@@ -67,6 +67,7 @@ class ConicKkt final : public KktSystem {
 
   SolverSettings settings_;
   std::unique_ptr<LinearSolver> linear_;
+  bool cones_ = false;  ///< linear_ was chosen for a program with second-order cones (ConicCholesky::Auto)
   ReducedMatrix K_;
   const ConicProblem* pb_ = nullptr;
   Eigen::VectorXd* y_ = nullptr;

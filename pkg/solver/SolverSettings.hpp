@@ -14,8 +14,9 @@ enum class Ordering {
 
 /// The sparse Cholesky factorisation of the conic programs' reduced matrix (ConicKkt).
 enum class ConicCholesky {
+  Auto,          ///< Multifrontal for programs of orthant rows only (2D), Cholmod with second-order cones (3D)
   Multifrontal,  ///< gcd's multifrontal supernodal Cholesky on CHOLMOD's analysis (the ordering above)
-  Cholmod,       ///< SuiteSparse CHOLMOD's own numeric factorisation, for comparison
+  Cholmod,       ///< SuiteSparse CHOLMOD's own numeric factorisation
 };
 
 /// The sparse LU of the force form's unsymmetric reduced matrix (LcpKkt).
@@ -71,7 +72,7 @@ struct SolverSettings {
   Ordering ordering = Ordering::Auto;
   /// The conic programs' Cholesky and the force form's LU. Not stored with a problem
   /// (docs/problem-format.md): a replay uses the defaults.
-  ConicCholesky conicCholesky = ConicCholesky::Multifrontal;
+  ConicCholesky conicCholesky = ConicCholesky::Auto;
   ForceFormLu forceFormLu = ForceFormLu::Supernodal;
 };
 
