@@ -1,26 +1,31 @@
-// A multifrontal supernodal LU without pivoting for the force form's reduced matrix K = H + sum_b B_b' (W_b +
-// rho I)^{-1} B_b (LcpKkt): its pattern is symmetric (a block couples the same unknowns on both sides), only
-// its values are not. So the LU without pivoting has the Cholesky factor's structure, L below and U = the
-// same pattern transposed, and CHOLMOD's supernodal symbolic analysis of the pattern (fill-reducing
-// ordering, supernodes, the elimination tree) serves it unchanged. Each supernode's frontal matrix (its
-// columns and rows, the original entries plus the update matrices of its children) is factorised densely
-// (LU of the pivot block, then BLAS: two triangular solves and one product for the update of the parent): the
-// BLAS-3 work that KLU (sparse left-looking, no dense kernels) and UMFPACK (unsymmetric fronts) do not get on
-// this structure. Without pivoting it relies on K's diagonal (the mass term M / dt^2 and each contact's
-// positive weights): a pivot smaller than kPivotFloor times its column's largest entry fails the
-// factorisation, and that one is taken by KLU (partial pivoting) instead, as are all later ones of the same
-// pattern.
+// Multifrontal supernodal factorisations on CHOLMOD's supernodal symbolic analysis (fill-reducing ordering,
+// supernodes, elimination tree), numeric work of our own:
+//
+// - the LU without pivoting of the force form's reduced matrix K = H + sum_b B_b' (W_b + rho I)^{-1} B_b
+//   (LcpKkt): its pattern is symmetric (a block couples the same unknowns on both sides), only its values are
+//   not, so the unpivoted LU has the Cholesky factor's structure, L below and U = the same pattern
+//   transposed. It relies on K's diagonal (the mass term M / dt^2 and each contact's positive weights): a
+//   pivot smaller than kPivotFloor times its column's largest entry fails the factorisation, and that one is
+//   taken by KLU (partial pivoting) instead, as are all later ones of the same pattern;
+// - the Cholesky factorisation L L' of the conic programs' K (ConicKkt, ConicCholesky::Multifrontal), the
+//   same code on the fronts' lower triangles.
+//
+// Each supernode's frontal matrix (its columns and rows: K's entries plus its children's update matrices,
+// which wait on a stack) has its pivot columns factorised in panels, the panel's diagonal block by loops and
+// the rest by BLAS (two triangular solves and one product, or one triangular solve and one symmetric rank-k
+// update, for the update passed to the parent): the BLAS-3 work that KLU (sparse left-looking, no dense
+// kernels) and UMFPACK (unsymmetric fronts) do not get on this structure, and which CHOLMOD's left-looking
+// supernodal Cholesky does in many small calls on 2D contact graphs. The solves are BLAS-2 per supernode.
 #include "solver/CholmodSettings.hpp"
 #include "solver/LinearSolver.hpp"
 
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <cholmod.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 // The Fortran BLAS that CHOLMOD calls (OpenBLAS here).
