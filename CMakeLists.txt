@@ -37,11 +37,12 @@ find_library(BLAS_LIBRARY blas REQUIRED)
 # libgomp (linked only, no -fopenmp: gcd's own code stays serial) to keep CHOLMOD's OpenMP loop serial
 # (pkg/solver/CholmodSolver.cpp).
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)  # the two threads of gcd's own factorisations (SolverSettings::threads)
 add_library(gcd_cholmod INTERFACE)
 target_include_directories(gcd_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(gcd_cholmod INTERFACE ${KLU_LIBRARY} ${BTF_LIBRARY} ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY}
                       ${AMD_LIBRARY} ${COLAMD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} ${BLAS_LIBRARY}
-                      ${OpenMP_CXX_LIBRARIES})
+                      ${OpenMP_CXX_LIBRARIES} Threads::Threads)
 
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-Wall -Wextra -Wno-unused-parameter)

@@ -11,6 +11,7 @@
 //   --ordering auto|amd|metis|nesdis: the fill-reducing ordering (CHOLMOD's, the supernodal LU's)
 //   --cholesky auto|multifrontal|cholmod: the conic programs' Cholesky
 //   --lu supernodal|klu|umfpack: the force form's LU (non-associated steps)
+//   --threads N: threads of gcd's own factorisations (SolverSettings::threads)
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
 //            --dilation NU (non-associated sliding: the force form with a sparse LU), --tangential-compliance EPS,
 //            --rolling-resistance ETA (every disc or sphere and wall, docs/formulation.md "Rolling resistance"),
@@ -45,6 +46,7 @@ struct Options {
   gcd::Ordering ordering = gcd::Ordering::Auto;
   gcd::ForceFormLu lu = gcd::ForceFormLu::Supernodal;
   gcd::ConicCholesky cholesky = gcd::ConicCholesky::Auto;
+  int threads = 1;
   gcd::TriangulationKind triangulation = gcd::TriangulationKind::Regular;
   int steps = 1;
   unsigned long seed = 7;
@@ -97,6 +99,12 @@ Options parse(int argc, char** argv) {
         std::exit(2);
       }
       o.ordering = *ordering;
+    } else if (arg == "--threads") {
+      o.threads = std::atoi(value().c_str());
+      if (o.threads < 1 || o.threads > 64) {
+        std::fprintf(stderr, "gcd-bench: --threads must be 1 to 64\n");
+        std::exit(2);
+      }
     } else if (arg == "--cholesky") {
       const std::optional<gcd::ConicCholesky> cholesky = gcd::bench::parseConicCholesky(value());
       if (!cholesky) {
@@ -121,7 +129,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--threads N]\n");
       std::exit(2);
     }
   }
@@ -177,7 +185,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       "\"assembly_seconds\": %.6f, \"status\": \"%s\", \"contact_seconds\": %.6f, \"analyse_seconds\": %.6f, "
       "\"all_factorizations_seconds\": %.6f, \"solve_seconds\": %.6f, \"factor_nnz\": %ld, "
       "\"step_over_factorization\": %.2f, \"residual\": %.3e, \"non_edge_pairs\": %ld, "
-      "\"triangulation\": \"%s\", \"ordering\": \"%s\", \"cholesky\": \"%s\", \"lu\": \"%s\", \"porosity\": %.4f, \"packing_seconds\": %.3f, "
+      "\"triangulation\": \"%s\", \"ordering\": \"%s\", \"cholesky\": \"%s\", \"lu\": \"%s\", \"threads\": %d, \"porosity\": %.4f, \"packing_seconds\": %.3f, "
       "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"rolling_resistance\": %g, "
       "\"flow_rule_residual\": %.3e, \"linear_solves\": %d, \"substitution_seconds\": %.6f, "
       "\"iterations\": %d, \"peak_rss_mb\": %.1f, \"kkt_equilibrium\": %s, \"kkt_cone\": %s, "
@@ -187,7 +195,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
       perFactor > 0 ? r.stepSeconds / perFactor : 0.0, r.solve.residual, r.nonEdgePairs,
       opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", gcd::bench::orderingName(opt.ordering),
-      gcd::bench::conicCholeskyName(opt.cholesky), gcd::bench::forceFormLuName(opt.lu),
+      gcd::bench::conicCholeskyName(opt.cholesky), gcd::bench::forceFormLuName(opt.lu), opt.threads,
       porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
       r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), jsonNumber(kkt.equilibrium).c_str(),
       jsonNumber(kkt.cone).c_str(), jsonNumber(kkt.penetration).c_str(), jsonNumber(kkt.complementarity).c_str(),
@@ -208,6 +216,7 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   settings.solver.ordering = opt.ordering;
   settings.solver.forceFormLu = opt.lu;
   settings.solver.conicCholesky = opt.cholesky;
+  settings.solver.threads = opt.threads;
   return settings;
 }
 

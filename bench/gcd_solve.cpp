@@ -3,11 +3,12 @@
 // stalled, solves, substitution_seconds, analyse_seconds, factor_nnz (of the last factorisation: L, or L + U).
 //
 //   gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod]
-//             [--lu supernodal|klu|umfpack] [--write-solution OUT.json] [--history]
+//             [--lu supernodal|klu|umfpack] [--threads N] [--write-solution OUT.json] [--history]
 //
 // --ordering replaces the file's fill-reducing ordering (of CHOLMOD and of the supernodal LU);
 // --cholesky chooses the conic programs' Cholesky (default auto: multifrontal in 2D, CHOLMOD with cones),
-// --lu the force form's LU (default supernodal; klu and umfpack, SuiteSparse's, for comparison);
+// --lu the force form's LU (default supernodal; klu and umfpack, SuiteSparse's, for comparison); --threads the
+// threads of gcd's own factorisations (SolverSettings::threads, default 1);
 // --tolerance replaces the file's tolerance (and raises its acceptable tolerance to at least T);
 // --history adds the residual at the start of every iteration and the step length taken in each; exit status 0 when the problem was read
 // and solved or not (the status says which), 2 for bad usage or a bad file.
@@ -27,8 +28,8 @@ namespace {
 [[noreturn]] void usage() {
   std::fprintf(stderr,
                "usage: gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] "
-               "[--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--write-solution OUT.json] "
-               "[--history]\n");
+               "[--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--threads N] "
+               "[--write-solution OUT.json] [--history]\n");
   std::exit(2);
 }
 
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
   std::optional<gcd::Ordering> ordering;
   std::optional<gcd::ForceFormLu> lu;
   std::optional<gcd::ConicCholesky> cholesky;
+  int threads = 0;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--tolerance" && a + 1 < argc) {
@@ -52,6 +54,9 @@ int main(int argc, char** argv) {
     } else if (arg == "--ordering" && a + 1 < argc) {
       ordering = gcd::bench::parseOrdering(argv[++a]);
       if (!ordering) usage();
+    } else if (arg == "--threads" && a + 1 < argc) {
+      threads = std::atoi(argv[++a]);
+      if (threads < 1) usage();
     } else if (arg == "--cholesky" && a + 1 < argc) {
       cholesky = gcd::bench::parseConicCholesky(argv[++a]);
       if (!cholesky) usage();
@@ -76,6 +81,7 @@ int main(int argc, char** argv) {
     if (ordering) stored.settings.ordering = *ordering;
     if (lu) stored.settings.forceFormLu = *lu;
     if (cholesky) stored.settings.conicCholesky = *cholesky;
+    if (threads > 0) stored.settings.threads = threads;
     const auto t0 = std::chrono::steady_clock::now();
     const gcd::StoredSolve out = gcd::solveStored(stored);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -102,6 +102,7 @@ const std::vector<Attribute>& table() {
       plain<double>("stepFraction", [](EngineSettings& e) -> double& { return e.step.solver.stepFraction; }),
       plain<int>("centralityCorrectors",
                  [](EngineSettings& e) -> int& { return e.step.solver.centralityCorrectors; }),
+      plain<int>("threads", [](EngineSettings& e) -> int& { return e.step.solver.threads; }),
       plain<std::string>("exportProblem", [](EngineSettings& e) -> std::string& { return e.exportProblem; }),
   };
   return attributes;

@@ -20,7 +20,8 @@ std::unique_ptr<LinearSolver> makeConicCholesky(const SolverSettings& settings, 
   if (settings.dense) return makeDenseSolver();
   const bool cholmod = settings.conicCholesky == ConicCholesky::Cholmod ||
                        (settings.conicCholesky == ConicCholesky::Auto && cones);
-  return cholmod ? makeCholmodSolver(settings.ordering) : makeMultifrontalCholeskySolver(settings.ordering);
+  return cholmod ? makeCholmodSolver(settings.ordering)
+                 : makeMultifrontalCholeskySolver(settings.ordering, settings.threads);
 }
 
 bool hasSecondOrderCones(const ConicProblem& problem) {

@@ -53,10 +53,11 @@ std::unique_ptr<LinearSolver> makeKluSolver();
 /// Multifrontal supernodal LU without pivoting on CHOLMOD's supernodal analysis of the (symmetric) pattern,
 /// the given ordering; a factorisation with a pivot below its floor is redone by KLU, as are the later ones
 /// of the same pattern. For unsymmetric matrices with a symmetric pattern and a strong diagonal.
-std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering = Ordering::Auto);
+std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering = Ordering::Auto, int threads = 1);
 /// Multifrontal supernodal Cholesky L L' on CHOLMOD's supernodal analysis (the same code as the LU, on the
-/// upper triangle of a symmetric positive definite matrix).
-std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering = Ordering::Auto);
+/// upper triangle of a symmetric positive definite matrix). Both take up to two threads (`threads` = 2): the
+/// two halves of the elimination tree below its top separators side by side, factorisation and solves.
+std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering = Ordering::Auto, int threads = 1);
 /// Dense Cholesky (Eigen LLT): the reference path for tests.
 std::unique_ptr<LinearSolver> makeDenseSolver();
 

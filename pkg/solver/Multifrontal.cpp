@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -48,6 +49,8 @@ namespace {
 
 constexpr double kPivotFloor = 1e-12;  // relative to the largest entry of the pivot's column in the front
 constexpr int kPanel = 32;             // columns per panel of a front's partial factorisation
+constexpr double kParallelFlops = 2e7;  // factorisation work below which one thread takes it all
+constexpr int kSplitDepth = 8;          // subtrees split at most this often to balance the two threads
 
 using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
 using MatrixMap = Eigen::Map<Matrix>;
@@ -56,7 +59,8 @@ class Multifrontal final : public LinearSolver {
  public:
   /// symmetric: the Cholesky factorisation L L' of a symmetric positive definite matrix given by its upper
   /// triangle; else the unpivoted LU of a matrix given whole, whose pattern is symmetric.
-  Multifrontal(Ordering ordering, bool symmetric) : ordering_(ordering), symmetric_(symmetric) {
+  Multifrontal(Ordering ordering, bool symmetric, int threads)
+      : ordering_(ordering), symmetric_(symmetric), threads_(threads) {
     cholmod_start(&common_);
   }
   ~Multifrontal() override { cholmod_finish(&common_); }
@@ -75,6 +79,8 @@ class Multifrontal final : public LinearSolver {
       super_.assign(1, 0);
       pi_.assign(1, 0);
       lu_.clear();
+      parallel_ = false;
+      for (auto& nodes : phaseNodes_) nodes.clear();
       return;
     }
     symbolic(p);
@@ -106,43 +112,78 @@ class Multifrontal final : public LinearSolver {
       return;
     }
     for (int k = 0; k < n_; ++k) t_[k] = b[perm_[k]];
-    const int ns = static_cast<int>(super_.size()) - 1;
-    const int inc = 1;
-    const double one = 1.0, minusOne = -1.0, zero = 0.0;
-    const char* diag = symmetric_ ? "N" : "U";
-    // Forward: L (unit diagonal for the LU) column block by column block.
-    for (int J = 0; J < ns; ++J) {
-      const int k0 = super_[J], nc = super_[J + 1] - k0, nr = pi_[J + 1] - pi_[J], m = nr - nc;
-      const double* L = &lu_[luStart_[J]];
-      double* xc = &t_[k0];
-      dtrsv_("L", "N", diag, &nc, L, &nr, xc, &inc);
-      if (m == 0) continue;
-      dgemv_("N", &m, &nc, &one, L + nc, &nr, xc, &inc, &zero, work_.data(), &inc);
-      const int* rows = &s_[pi_[J] + nc];
-      for (int i = 0; i < m; ++i) t_[rows[i]] -= work_[i];
-    }
-    // Back: U (L' for the Cholesky), in reverse.
-    for (int J = ns - 1; J >= 0; --J) {
-      const int k0 = super_[J], nc = super_[J + 1] - k0, nr = pi_[J + 1] - pi_[J], m = nr - nc;
-      const double* L = &lu_[luStart_[J]];
-      double* xc = &t_[k0];
-      if (m > 0) {
-        const int* rows = &s_[pi_[J] + nc];
-        for (int i = 0; i < m; ++i) work_[i] = t_[rows[i]];
-        if (symmetric_)
-          dgemv_("T", &m, &nc, &minusOne, L + nc, &nr, work_.data(), &inc, &one, xc, &inc);
-        else
-          dgemv_("N", &nc, &m, &minusOne, L + static_cast<long>(nr) * nc, &nc, work_.data(), &inc, &one, xc, &inc);
+    if (!parallel_) {
+      for (int J : phaseNodes_[0]) forward(J, work_[0].data(), nullptr);
+      for (auto J = phaseNodes_[0].rbegin(); J != phaseNodes_[0].rend(); ++J) backward(*J, work_[0].data());
+    } else {
+      // Forward: the two subtrees side by side, their contributions to the top's rows kept apart and added
+      // after; then the top. Back: the top, then the two subtrees side by side (they only read the top).
+      std::thread other([this] {
+        for (int J : phaseNodes_[1]) forward(J, work_[1].data(), topSum_[1].data());
+      });
+      for (int J : phaseNodes_[0]) forward(J, work_[0].data(), topSum_[0].data());
+      other.join();
+      for (int r : topRows_) {
+        t_[r] -= topSum_[0][r] + topSum_[1][r];
+        topSum_[0][r] = topSum_[1][r] = 0.0;
       }
-      if (symmetric_)
-        dtrsv_("L", "T", "N", &nc, L, &nr, xc, &inc);
-      else
-        dtrsv_("U", "N", "N", &nc, L, &nr, xc, &inc);
+      for (int J : phaseNodes_[2]) forward(J, work_[0].data(), nullptr);
+      for (auto J = phaseNodes_[2].rbegin(); J != phaseNodes_[2].rend(); ++J) backward(*J, work_[0].data());
+      std::thread back([this] {
+        for (auto J = phaseNodes_[1].rbegin(); J != phaseNodes_[1].rend(); ++J) backward(*J, work_[1].data());
+      });
+      for (auto J = phaseNodes_[0].rbegin(); J != phaseNodes_[0].rend(); ++J) backward(*J, work_[0].data());
+      back.join();
     }
     for (int k = 0; k < n_; ++k) x[perm_[k]] = t_[k];  // b is read already: x may alias it
   }
 
  private:
+  // Forward substitution with supernode J's columns (unit diagonal for the LU); its rows below receive
+  // L21 x_J, into topSum instead of t_ for the top's rows when topSum is given (a subtree's thread).
+  void forward(int J, double* work, double* topSum) {
+    const int inc = 1;
+    const double one = 1.0, zero = 0.0;
+    const int k0 = super_[J], nc = super_[J + 1] - k0, nr = pi_[J + 1] - pi_[J], m = nr - nc;
+    const double* L = &lu_[luStart_[J]];
+    double* xc = &t_[k0];
+    dtrsv_("L", "N", symmetric_ ? "N" : "U", &nc, L, &nr, xc, &inc);
+    if (m == 0) return;
+    dgemv_("N", &m, &nc, &one, L + nc, &nr, xc, &inc, &zero, work, &inc);
+    const int* rows = &s_[pi_[J] + nc];
+    if (topSum == nullptr) {
+      for (int i = 0; i < m; ++i) t_[rows[i]] -= work[i];
+    } else {
+      for (int i = 0; i < m; ++i) {
+        if (topColumn_[rows[i]])
+          topSum[rows[i]] += work[i];
+        else
+          t_[rows[i]] -= work[i];
+      }
+    }
+  }
+
+  // Back substitution with supernode J: U (L' for the Cholesky).
+  void backward(int J, double* work) {
+    const int inc = 1;
+    const double one = 1.0, minusOne = -1.0;
+    const int k0 = super_[J], nc = super_[J + 1] - k0, nr = pi_[J + 1] - pi_[J], m = nr - nc;
+    const double* L = &lu_[luStart_[J]];
+    double* xc = &t_[k0];
+    if (m > 0) {
+      const int* rows = &s_[pi_[J] + nc];
+      for (int i = 0; i < m; ++i) work[i] = t_[rows[i]];
+      if (symmetric_)
+        dgemv_("T", &m, &nc, &minusOne, L + nc, &nr, work, &inc, &one, xc, &inc);
+      else
+        dgemv_("N", &nc, &m, &minusOne, L + static_cast<long>(nr) * nc, &nc, work, &inc, &one, xc, &inc);
+    }
+    if (symmetric_)
+      dtrsv_("L", "T", "N", &nc, L, &nr, xc, &inc);
+    else
+      dtrsv_("U", "N", "N", &nc, L, &nr, xc, &inc);
+  }
+
   // CHOLMOD's supernodal analysis of the upper triangle of the (symmetric) pattern.
   void symbolic(const SparsePattern& p) {
     std::vector<int> colPtr(static_cast<size_t>(n_) + 1, 0), rowIdx;
@@ -198,8 +239,7 @@ class Multifrontal final : public LinearSolver {
       maxRows = std::max(maxRows, nr);
     }
     lu_.assign(static_cast<size_t>(luStart_[ns]), 0.0);
-    front_.resize(static_cast<size_t>(maxRows) * maxRows);
-    work_.resize(maxRows);
+    maxRows_ = maxRows;
     t_.resize(n_);
 
     // The children of each supernode and, for each child, where its update rows sit in the parent's front.
@@ -226,7 +266,82 @@ class Multifrontal final : public LinearSolver {
       }
       for (int i = pi_[P]; i < pi_[P + 1]; ++i) where[s_[i]] = -1;
     }
+    partition();
     planUpdates();
+    const int buffers = parallel_ ? 2 : 1;
+    for (int b = 0; b < 2; ++b) {
+      front_[b].assign(b < buffers ? static_cast<size_t>(maxRows_) * maxRows_ : 0, 0.0);
+      work_[b].assign(b < buffers ? maxRows_ : 0, 0.0);
+      topSum_[b].assign(parallel_ ? n_ : 0, 0.0);
+    }
+  }
+
+  // With two threads: the supernodes split into two sets of whole subtrees, one per thread, and the top (their
+  // ancestors), factorised after both. From the root down, the heaviest subtree is split into its children
+  // (its root joins the top) until the subtrees' work, dealt to the two threads heaviest first, is balanced
+  // to 10 % of the total; below kParallelFlops of work, or unbalanced after kSplitDepth splits, one thread.
+  void partition() {
+    const int ns = static_cast<int>(super_.size()) - 1;
+    phase_.assign(ns, 0);
+    parallel_ = false;
+    std::vector<double> work(ns), subtree(ns, 0.0);
+    std::vector<int> first(ns);
+    double total = 0.0;
+    for (int J = 0; J < ns; ++J) {
+      const double nc = super_[J + 1] - super_[J], m = static_cast<double>(updateRows(J));
+      work[J] = nc * nc * nc / 3 + nc * nc * m + nc * m * m;  // the Cholesky's; the LU's is twice
+      total += work[J];
+      first[J] = J;
+    }
+    for (int J = 0; J < ns; ++J) {
+      subtree[J] += work[J];
+      if (parent_[J] >= 0) {
+        subtree[parent_[J]] += subtree[J];
+        first[parent_[J]] = std::min(first[parent_[J]], first[J]);
+      }
+    }
+    std::vector<int> count(ns, 1);
+    bool contiguous = true;
+    for (int J = 0; J < ns; ++J) {
+      if (parent_[J] >= 0) count[parent_[J]] += count[J];
+      contiguous = contiguous && J - first[J] + 1 == count[J];  // a postorder: each subtree a range
+    }
+    if (threads_ >= 2 && total >= kParallelFlops && contiguous) {
+      std::vector<int> candidates, top;
+      for (int J = 0; J < ns; ++J)
+        if (parent_[J] < 0) candidates.push_back(J);
+      for (int split = 0; split <= kSplitDepth; ++split) {
+        std::sort(candidates.begin(), candidates.end(), [&](int a, int b) { return subtree[a] > subtree[b]; });
+        double bins[2] = {0.0, 0.0};
+        std::vector<int> bin(candidates.size());
+        for (size_t c = 0; c < candidates.size(); ++c) {
+          bin[c] = bins[0] <= bins[1] ? 0 : 1;
+          bins[bin[c]] += subtree[candidates[c]];
+        }
+        if (candidates.size() >= 2 && std::abs(bins[0] - bins[1]) <= 0.1 * total) {
+          for (size_t c = 0; c < candidates.size(); ++c)
+            for (int J = first[candidates[c]]; J <= candidates[c]; ++J) phase_[J] = bin[c];
+          for (int J : top) phase_[J] = 2;
+          parallel_ = true;
+          break;
+        }
+        const int heaviest = candidates[0];
+        candidates.erase(candidates.begin());
+        top.push_back(heaviest);
+        for (int c = childStart_[heaviest]; c < childStart_[heaviest + 1]; ++c) candidates.push_back(children_[c]);
+        if (candidates.empty()) break;
+      }
+    }
+    for (auto& nodes : phaseNodes_) nodes.clear();
+    for (int J = 0; J < ns; ++J) phaseNodes_[parallel_ ? phase_[J] : 0].push_back(J);
+    if (!parallel_) std::fill(phase_.begin(), phase_.end(), 0);
+    topColumn_.assign(n_, 0);
+    topRows_.clear();
+    for (int J : phaseNodes_[2])
+      for (int k = super_[J]; k < super_[J + 1]; ++k) {
+        topColumn_[k] = 1;
+        topRows_.push_back(k);
+      }
   }
 
   // Where each supernode's update matrix (m x m, m its rows below its columns) waits for its parent: on a
@@ -235,36 +350,42 @@ class Multifrontal final : public LinearSolver {
   void planUpdates() {
     const int ns = static_cast<int>(super_.size()) - 1;
     updateAt_.assign(ns, 0);
-    std::vector<int> stack;
-    long top = 0, most = 0;
-    bool postorder = true;
-    for (int J = 0; J < ns && postorder; ++J) {
-      const int children = childStart_[J + 1] - childStart_[J];
-      if (static_cast<int>(stack.size()) < children) {
-        postorder = false;
-        break;
-      }
-      for (int c = 0; c < children; ++c)
-        if (stack[stack.size() - children + c] != children_[childStart_[J] + c]) postorder = false;
-      for (int c = 0; c < children && postorder; ++c) {
-        stack.pop_back();
-      }
-      if (children > 0 && postorder) top = updateAt_[children_[childStart_[J]]];
-      const long m = updateRows(J);
-      updateAt_[J] = top;
-      top += m * m;
-      most = std::max(most, top);
-      stack.push_back(J);
-    }
-    if (!postorder) {
-      top = 0;
-      for (int J = 0; J < ns; ++J) {
+    long base = 0;
+    for (const std::vector<int>& nodes : phaseNodes_) {
+      std::vector<int> stack;
+      long top = base, most = base;
+      bool postorder = true;
+      for (int J : nodes) {
+        // J's children of this phase are the last pushed (a child of another phase is a subtree's root,
+        // kept in that phase's region)
+        std::vector<int> own;
+        for (int c = childStart_[J]; c < childStart_[J + 1]; ++c)
+          if (phase_[children_[c]] == phase_[J]) own.push_back(children_[c]);
+        const int k = static_cast<int>(own.size());
+        if (static_cast<int>(stack.size()) < k ||
+            !std::equal(own.begin(), own.end(), stack.end() - k)) {
+          postorder = false;
+          break;
+        }
+        stack.resize(stack.size() - k);
+        if (k > 0) top = updateAt_[own[0]];
+        const long m = updateRows(J);
         updateAt_[J] = top;
-        top += updateRows(J) * updateRows(J);
+        top += m * m;
+        most = std::max(most, top);
+        stack.push_back(J);
       }
-      most = top;
+      if (!postorder) {  // each update its own place
+        top = base;
+        for (int J : nodes) {
+          updateAt_[J] = top;
+          top += updateRows(J) * updateRows(J);
+        }
+        most = top;
+      }
+      base = most;
     }
-    updates_.assign(static_cast<size_t>(std::max(most, 1L)), 0.0);
+    updates_.assign(static_cast<size_t>(std::max(base, 1L)), 0.0);
   }
 
   long updateRows(int J) const { return (pi_[J + 1] - pi_[J]) - (super_[J + 1] - super_[J]); }
@@ -308,12 +429,21 @@ class Multifrontal final : public LinearSolver {
   }
 
   bool numeric(const double* values) {
-    const int ns = static_cast<int>(super_.size()) - 1;
-    for (int J = 0; J < ns; ++J) {
+    if (!parallel_) return factorNodes(phaseNodes_[0], values, front_[0].data());
+    bool otherOk = true;
+    std::thread other([&] { otherOk = factorNodes(phaseNodes_[1], values, front_[1].data()); });
+    const bool ok = factorNodes(phaseNodes_[0], values, front_[0].data());
+    other.join();
+    return ok && otherOk && factorNodes(phaseNodes_[2], values, front_[0].data());
+  }
+
+  // The supernodes `nodes` (in postorder), each front assembled in `front`.
+  bool factorNodes(const std::vector<int>& nodes, const double* values, double* front) {
+    for (int J : nodes) {
       const int nc = super_[J + 1] - super_[J], nr = pi_[J + 1] - pi_[J], m = nr - nc;
-      MatrixMap F(front_.data(), nr, nr);
+      MatrixMap F(front, nr, nr);
       F.setZero();
-      double* f = front_.data();
+      double* f = front;
       for (int q = entryStart_[J]; q < entryStart_[J + 1]; ++q) f[entryOffset_[q]] += values[entrySource_[q]];
       for (int c = childStart_[J]; c < childStart_[J + 1]; ++c) {
         const int C = children_[c];
@@ -409,6 +539,13 @@ class Multifrontal final : public LinearSolver {
 
   Ordering ordering_;
   bool symmetric_;
+  int threads_;
+  bool parallel_ = false;                   // two threads (partition)
+  std::vector<int> phase_;                  // per supernode: 0, 1 (a thread's subtrees) or 2 (the top)
+  std::vector<int> phaseNodes_[3];          // the supernodes of each phase, in postorder
+  std::vector<char> topColumn_;             // per column: in the top
+  std::vector<int> topRows_;                // the top's columns
+  int maxRows_ = 1;
   cholmod_common common_{};
   const SparsePattern* pattern_ = nullptr;
   int n_ = 0;
@@ -420,10 +557,11 @@ class Multifrontal final : public LinearSolver {
   std::vector<int> entryStart_, entrySource_, entryOffset_;  // the pattern's entries, per front
   std::vector<long> luStart_;               // per supernode: L (nr x nc, U11 above) then U12 (nc x (nr - nc))
   std::vector<double> lu_;
-  std::vector<double> front_;
+  std::vector<double> front_[2];           // a front per thread
   std::vector<long> updateAt_;              // where each supernode's update matrix waits (planUpdates)
   std::vector<double> updates_;
-  Eigen::VectorXd work_;
+  std::vector<double> work_[2];            // a solve's gather buffer per thread
+  std::vector<double> topSum_[2];          // a thread's forward contributions to the top's rows
   std::vector<double> t_;
   std::unique_ptr<LinearSolver> fallback_;  // KLU, once a pivot failed
   bool useFallback_ = false;
@@ -431,12 +569,12 @@ class Multifrontal final : public LinearSolver {
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering) {
-  return std::make_unique<Multifrontal>(ordering, false);
+std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering, int threads) {
+  return std::make_unique<Multifrontal>(ordering, false, threads);
 }
 
-std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering) {
-  return std::make_unique<Multifrontal>(ordering, true);
+std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering, int threads) {
+  return std::make_unique<Multifrontal>(ordering, true, threads);
 }
 
 }  // namespace gcd

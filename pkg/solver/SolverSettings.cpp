@@ -30,6 +30,7 @@ void validate(const SolverSettings& s) {
   require(s.centralityCorrectors >= 0 && s.centralityCorrectors <= 10, "centralityCorrectors",
           s.centralityCorrectors, "[0, 10]");
   require(s.divergenceBound > 1, "divergenceBound", s.divergenceBound, "(1, inf)");
+  require(s.threads >= 1 && s.threads <= 64, "threads", s.threads, "[1, 64]");
 }
 
 bool operator==(const SolverSettings& a, const SolverSettings& b) {
@@ -39,7 +40,7 @@ bool operator==(const SolverSettings& a, const SolverSettings& b) {
          a.dualRegularization == b.dualRegularization && a.predictorCorrector == b.predictorCorrector &&
          a.centralityCorrectors == b.centralityCorrectors && a.divergenceBound == b.divergenceBound &&
          a.dense == b.dense && a.ordering == b.ordering && a.conicCholesky == b.conicCholesky &&
-         a.forceFormLu == b.forceFormLu;
+         a.forceFormLu == b.forceFormLu && a.threads == b.threads;
 }
 
 }  // namespace gcd

@@ -74,6 +74,11 @@ struct SolverSettings {
   /// (docs/problem-format.md): a replay uses the defaults.
   ConicCholesky conicCholesky = ConicCholesky::Auto;
   ForceFormLu forceFormLu = ForceFormLu::Supernodal;
+  /// Threads of gcd's own factorisations and solves (the multifrontal Cholesky, the supernodal LU): 2 takes
+  /// the two halves of the elimination tree below its top separators side by side (from 2e7 flops of
+  /// factorisation work on); more than 2 is taken as 2. CHOLMOD, KLU and UMFPACK stay single-threaded.
+  /// Range [1, 64].
+  int threads = 1;
 };
 
 /// @throws InputError naming the setting, its value and its range.

@@ -169,6 +169,10 @@ def test_bad_settings_are_rejected_when_set():
     with pytest.raises(ValueError, match="tolerance"):
         e.tolerance = -1.0
     assert e.tolerance == 1e-6
+    with pytest.raises(ValueError, match=r"threads = 0 is outside its allowed range \[1, 64\]"):
+        e.threads = 0
+    e.threads = 2
+    assert e.threads == 2
 
 
 def test_unconverged_step_raises_and_moves_nothing(O):

@@ -97,7 +97,7 @@ TEST(LinearSolver, CholmodSolvesSymmetricPositiveDefinite) {
 // matrices passed up a deep tree), in each ordering, against CHOLMOD's solution; and a matrix that is not
 // positive definite fails.
 TEST(LinearSolver, MultifrontalCholeskyMatchesCholmod) {
-  const int side = 16, n = side * side * side;
+  const int side = 20, n = side * side * side;
   const Grid grid = gridLaplacian(side, 6.01, 0.001);
   const SparsePattern& pattern = grid.pattern;
   const std::vector<double>& values = grid.values;
@@ -107,15 +107,16 @@ TEST(LinearSolver, MultifrontalCholeskyMatchesCholmod) {
   cholmod->analyse(pattern);
   ASSERT_TRUE(cholmod->factor(values.data()));
   cholmod->solve(b.data(), reference.data());
-  for (Ordering ordering : {Ordering::Auto, Ordering::Amd, Ordering::Metis, Ordering::NestedDissection}) {
-    auto solver = makeMultifrontalCholeskySolver(ordering);
-    solver->analyse(pattern);
-    ASSERT_TRUE(solver->factor(values.data()));
-    Eigen::VectorXd x(n);
-    solver->solve(b.data(), x.data());
-    EXPECT_LT((x - reference).lpNorm<Eigen::Infinity>(), 1e-11 * reference.lpNorm<Eigen::Infinity>());
-    EXPECT_GT(solver->factorNnz(), static_cast<long>(pattern.rowIdx.size()));
-  }
+  for (Ordering ordering : {Ordering::Auto, Ordering::Amd, Ordering::Metis, Ordering::NestedDissection})
+    for (int threads : {1, 2}) {  // 2: the two halves of the tree side by side (this one has the work for it)
+      auto solver = makeMultifrontalCholeskySolver(ordering, threads);
+      solver->analyse(pattern);
+      ASSERT_TRUE(solver->factor(values.data()));
+      Eigen::VectorXd x(n);
+      solver->solve(b.data(), x.data());
+      EXPECT_LT((x - reference).lpNorm<Eigen::Infinity>(), 1e-11 * reference.lpNorm<Eigen::Infinity>());
+      EXPECT_GT(solver->factorNnz(), static_cast<long>(pattern.rowIdx.size()));
+    }
   std::vector<double> indefinite = values;
   indefinite[pattern.colPtr[n / 2 + 1] - 1] = -1.0;  // a negative diagonal entry
   auto solver = makeMultifrontalCholeskySolver();
@@ -221,6 +222,48 @@ TEST(LinearSolver, SupernodalLuSolvesUnsymmetricWithSymmetricPattern) {
     EXPECT_LT(solver->factorNnz(), static_cast<long>(n) * n / 4);
     expectSolves(*solver, next, 13);
   }
+}
+
+// The supernodal LU with two threads on an unsymmetric matrix with the 3D grid's pattern (work enough for the
+// two halves of the tree to go side by side): its residual, and the one-thread solution.
+TEST(LinearSolver, SupernodalLuWithTwoThreadsMatchesOne) {
+  const Grid grid = gridLaplacian(20, 9.0, 0.001);  // diagonally dominant after the perturbation below
+  const SparsePattern& upper = grid.pattern;
+  const int n = upper.n;
+  // The whole pattern, the lower triangle's values perturbed (unsymmetric).
+  std::vector<std::vector<std::pair<int, double>>> columns(n);
+  for (int j = 0; j < n; ++j)
+    for (int e = upper.colPtr[j]; e < upper.colPtr[j + 1]; ++e) {
+      const int i = upper.rowIdx[e];
+      columns[j].push_back({i, grid.values[e]});
+      if (i != j) columns[i].push_back({j, grid.values[e] * (1.0 + 0.3 * ((i + 2 * j) % 5) / 5.0)});
+    }
+  SparsePattern whole;
+  whole.n = n;
+  whole.upper = false;
+  whole.colPtr.assign(1, 0);
+  std::vector<double> values;
+  for (auto& column : columns) {
+    std::sort(column.begin(), column.end());
+    for (const auto& [i, v] : column) {
+      whole.rowIdx.push_back(i);
+      values.push_back(v);
+    }
+    whole.colPtr.push_back(static_cast<int>(whole.rowIdx.size()));
+  }
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+  Eigen::VectorXd x1(n), x2(n), r = -b;
+  auto one = makeSupernodalLuSolver(Ordering::Metis, 1), two = makeSupernodalLuSolver(Ordering::Metis, 2);
+  one->analyse(whole);
+  two->analyse(whole);
+  ASSERT_TRUE(one->factor(values.data()));
+  ASSERT_TRUE(two->factor(values.data()));
+  one->solve(b.data(), x1.data());
+  two->solve(b.data(), x2.data());
+  for (int j = 0; j < n; ++j)
+    for (int e = whole.colPtr[j]; e < whole.colPtr[j + 1]; ++e) r[whole.rowIdx[e]] += values[e] * x2[j];
+  EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-12 * b.lpNorm<Eigen::Infinity>());
+  EXPECT_LT((x2 - x1).lpNorm<Eigen::Infinity>(), 1e-12 * x1.lpNorm<Eigen::Infinity>());
 }
 
 // A matrix that needs pivoting ([0 1; 1 0] blocks on the diagonal): the unpivoted LU fails its pivot floor
