@@ -442,8 +442,12 @@ class Multifrontal final : public LinearSolver {
     for (int J : nodes) {
       const int nc = super_[J + 1] - super_[J], nr = pi_[J + 1] - pi_[J], m = nr - nc;
       MatrixMap F(front, nr, nr);
-      F.setZero();
       double* f = front;
+      if (symmetric_) {  // only the lower triangle is read
+        for (int j = 0; j < nr; ++j) std::fill(f + static_cast<long>(j) * nr + j, f + static_cast<long>(j + 1) * nr, 0.0);
+      } else {
+        F.setZero();
+      }
       for (int q = entryStart_[J]; q < entryStart_[J + 1]; ++q) f[entryOffset_[q]] += values[entrySource_[q]];
       for (int c = childStart_[J]; c < childStart_[J + 1]; ++c) {
         const int C = children_[c];
@@ -463,7 +467,13 @@ class Multifrontal final : public LinearSolver {
                  !F.topRightCorner(nc, m).allFinite()) {
         return false;
       }
-      if (m > 0) MatrixMap(&updates_[updateAt_[J]], m, m) = F.bottomRightCorner(m, m);
+      if (m > 0) {
+        double* u = &updates_[updateAt_[J]];
+        const double* f22 = f + nc + static_cast<long>(nc) * nr;
+        for (int j = 0; j < m; ++j)  // the lower triangle only, for the Cholesky
+          std::copy(f22 + static_cast<long>(j) * nr + (symmetric_ ? j : 0), f22 + static_cast<long>(j) * nr + m,
+                    u + static_cast<long>(j) * m + (symmetric_ ? j : 0));
+      }
       double* out = &lu_[luStart_[J]];
       MatrixMap(out, nr, nc) = F.leftCols(nc);
       if (!symmetric_ && m > 0) MatrixMap(out + static_cast<long>(nr) * nc, nc, m) = F.topRightCorner(nc, m);
