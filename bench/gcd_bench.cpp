@@ -11,7 +11,8 @@
 //   --ordering auto|amd|metis|nesdis: the fill-reducing ordering (CHOLMOD's, the supernodal LU's)
 //   --cholesky auto|multifrontal|cholmod: the conic programs' Cholesky
 //   --lu supernodal|klu|umfpack: the force form's LU (non-associated steps)
-//   --threads N: threads of gcd's own factorisations (SolverSettings::threads)
+//   --threads N: threads of gcd's own factorisations (SolverSettings::threads; 0, the default, follows
+//                OpenMP's thread count; the JSON prints the threads taken)
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
 //            --dilation NU (non-associated sliding: the force form with a sparse LU), --tangential-compliance EPS,
 //            --rolling-resistance ETA (every disc or sphere and wall, docs/formulation.md "Rolling resistance"),
@@ -46,7 +47,7 @@ struct Options {
   gcd::Ordering ordering = gcd::Ordering::Auto;
   gcd::ForceFormLu lu = gcd::ForceFormLu::Supernodal;
   gcd::ConicCholesky cholesky = gcd::ConicCholesky::Auto;
-  int threads = 1;
+  int threads = 0;  // SolverSettings::threads: 0 follows OpenMP's thread count
   gcd::TriangulationKind triangulation = gcd::TriangulationKind::Regular;
   int steps = 1;
   unsigned long seed = 7;
@@ -101,8 +102,8 @@ Options parse(int argc, char** argv) {
       o.ordering = *ordering;
     } else if (arg == "--threads") {
       o.threads = std::atoi(value().c_str());
-      if (o.threads < 1 || o.threads > 64) {
-        std::fprintf(stderr, "gcd-bench: --threads must be 1 to 64\n");
+      if (o.threads < 0 || o.threads > 64) {
+        std::fprintf(stderr, "gcd-bench: --threads must be 0 to 64\n");
         std::exit(2);
       }
     } else if (arg == "--cholesky") {
@@ -195,7 +196,12 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
       perFactor > 0 ? r.stepSeconds / perFactor : 0.0, r.solve.residual, r.nonEdgePairs,
       opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", gcd::bench::orderingName(opt.ordering),
-      gcd::bench::conicCholeskyName(opt.cholesky), gcd::bench::forceFormLuName(opt.lu), opt.threads,
+      gcd::bench::conicCholeskyName(opt.cholesky), gcd::bench::forceFormLuName(opt.lu),
+      [&] {
+        gcd::SolverSettings s;
+        s.threads = opt.threads;
+        return gcd::factorisationThreads(s);
+      }(),
       porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
       r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), jsonNumber(kkt.equilibrium).c_str(),
       jsonNumber(kkt.cone).c_str(), jsonNumber(kkt.penetration).c_str(), jsonNumber(kkt.complementarity).c_str(),

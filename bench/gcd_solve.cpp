@@ -8,7 +8,7 @@
 // --ordering replaces the file's fill-reducing ordering (of CHOLMOD and of the supernodal LU);
 // --cholesky chooses the conic programs' Cholesky (default auto: multifrontal in 2D, CHOLMOD with cones),
 // --lu the force form's LU (default supernodal; klu and umfpack, SuiteSparse's, for comparison); --threads the
-// threads of gcd's own factorisations (SolverSettings::threads, default 1);
+// threads of gcd's own factorisations (SolverSettings::threads; default 0: OpenMP's thread count, at most 2);
 // --tolerance replaces the file's tolerance (and raises its acceptable tolerance to at least T);
 // --history adds the residual at the start of every iteration and the step length taken in each; exit status 0 when the problem was read
 // and solved or not (the status says which), 2 for bad usage or a bad file.
@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   std::optional<gcd::Ordering> ordering;
   std::optional<gcd::ForceFormLu> lu;
   std::optional<gcd::ConicCholesky> cholesky;
-  int threads = 0;
+  int threads = -1;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--tolerance" && a + 1 < argc) {
@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
       if (!ordering) usage();
     } else if (arg == "--threads" && a + 1 < argc) {
       threads = std::atoi(argv[++a]);
-      if (threads < 1) usage();
+      if (threads < 0) usage();
     } else if (arg == "--cholesky" && a + 1 < argc) {
       cholesky = gcd::bench::parseConicCholesky(argv[++a]);
       if (!cholesky) usage();
@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     if (ordering) stored.settings.ordering = *ordering;
     if (lu) stored.settings.forceFormLu = *lu;
     if (cholesky) stored.settings.conicCholesky = *cholesky;
-    if (threads > 0) stored.settings.threads = threads;
+    if (threads >= 0) stored.settings.threads = threads;
     const auto t0 = std::chrono::steady_clock::now();
     const gcd::StoredSolve out = gcd::solveStored(stored);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

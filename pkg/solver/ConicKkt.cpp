@@ -21,7 +21,7 @@ std::unique_ptr<LinearSolver> makeConicCholesky(const SolverSettings& settings, 
   const bool cholmod = settings.conicCholesky == ConicCholesky::Cholmod ||
                        (settings.conicCholesky == ConicCholesky::Auto && cones);
   return cholmod ? makeCholmodSolver(settings.ordering)
-                 : makeMultifrontalCholeskySolver(settings.ordering, settings.threads);
+                 : makeMultifrontalCholeskySolver(settings.ordering, factorisationThreads(settings));
 }
 
 bool hasSecondOrderCones(const ConicProblem& problem) {

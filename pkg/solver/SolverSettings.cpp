@@ -2,6 +2,9 @@
 
 #include "InputError.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <sstream>
 
 namespace gcd {
@@ -30,7 +33,11 @@ void validate(const SolverSettings& s) {
   require(s.centralityCorrectors >= 0 && s.centralityCorrectors <= 10, "centralityCorrectors",
           s.centralityCorrectors, "[0, 10]");
   require(s.divergenceBound > 1, "divergenceBound", s.divergenceBound, "(1, inf)");
-  require(s.threads >= 1 && s.threads <= 64, "threads", s.threads, "[1, 64]");
+  require(s.threads >= 0 && s.threads <= 64, "threads", s.threads, "[0, 64]");
+}
+
+int factorisationThreads(const SolverSettings& s) {
+  return std::min(2, s.threads > 0 ? s.threads : std::max(1, omp_get_max_threads()));
 }
 
 bool operator==(const SolverSettings& a, const SolverSettings& b) {

@@ -76,13 +76,17 @@ struct SolverSettings {
   ForceFormLu forceFormLu = ForceFormLu::Supernodal;
   /// Threads of gcd's own factorisations and solves (the multifrontal Cholesky, the supernodal LU): 2 takes
   /// the two halves of the elimination tree below its top separators side by side (from 2e7 flops of
-  /// factorisation work on); more than 2 is taken as 2. CHOLMOD, KLU and UMFPACK stay single-threaded.
-  /// Range [1, 64].
-  int threads = 1;
+  /// factorisation work on); more than 2 is taken as 2; 0 (the default) follows OpenMP's thread count (YADE's
+  /// -j, OMP_NUM_THREADS: one thread unless more are asked for), at most 2. CHOLMOD, KLU and UMFPACK stay
+  /// single-threaded. Range [0, 64].
+  int threads = 0;
 };
 
 /// @throws InputError naming the setting, its value and its range.
 void validate(const SolverSettings& settings);
+
+/// The threads gcd's factorisations take for `settings.threads` (1 or 2; 0: OpenMP's thread count, at most 2).
+int factorisationThreads(const SolverSettings& settings);
 
 /// Every field equal (a solver built with `a` behaves as one built with `b`).
 bool operator==(const SolverSettings& a, const SolverSettings& b);

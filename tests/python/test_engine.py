@@ -169,8 +169,9 @@ def test_bad_settings_are_rejected_when_set():
     with pytest.raises(ValueError, match="tolerance"):
         e.tolerance = -1.0
     assert e.tolerance == 1e-6
-    with pytest.raises(ValueError, match=r"threads = 0 is outside its allowed range \[1, 64\]"):
-        e.threads = 0
+    assert e.threads == 0  # OpenMP's thread count (YADE's -j), at most 2
+    with pytest.raises(ValueError, match=r"threads = -1 is outside its allowed range \[0, 64\]"):
+        e.threads = -1
     e.threads = 2
     assert e.threads == 2
 
