@@ -112,20 +112,31 @@ def columnPorosity(O, column):
 
 def connectedDeposit(d, rMean, tolerance=0.1):
     """Indices of the discs connected (gap below tolerance * rMean) to the discs touching the wall x = 0:
-    the deposit, without grains that rolled off on their own."""
+    the deposit, without grains that rolled off on their own. The candidate pairs come from a k-d tree
+    (centres closer than twice the largest radius plus the tolerance), so memory grows with the discs, not
+    their square."""
+    from scipy.spatial import cKDTree
+
     n = len(d)
-    dx = d[:, None, 0] - d[None, :, 0]
-    dy = d[:, None, 1] - d[None, :, 1]
-    gap = numpy.sqrt(dx * dx + dy * dy) - d[:, None, 2] - d[None, :, 2]
+    reach = 2.0 * d[:, 2].max() + tolerance * rMean
+    pairs = cKDTree(d[:, :2]).query_pairs(reach, output_type="ndarray")
+    i, j = pairs[:, 0], pairs[:, 1]
+    dx, dy = d[i, 0] - d[j, 0], d[i, 1] - d[j, 1]
+    gap = numpy.sqrt(dx * dx + dy * dy) - d[i, 2] - d[j, 2]
     near = gap < tolerance * rMean
+    i, j = i[near], j[near]
+    order = numpy.argsort(numpy.concatenate([i, j]), kind="stable")
+    ends = numpy.concatenate([j, i])[order]
+    start = numpy.searchsorted(numpy.concatenate([i, j])[order], numpy.arange(n + 1))
     seen = numpy.zeros(n, bool)
     frontier = list(numpy.nonzero(d[:, 0] - d[:, 2] < tolerance * rMean)[0])
     seen[frontier] = True
     while frontier:
-        i = frontier.pop()
-        for j in numpy.nonzero(near[i] & ~seen)[0]:
-            seen[j] = True
-            frontier.append(j)
+        k = frontier.pop()
+        for m in ends[start[k]:start[k + 1]]:
+            if not seen[m]:
+                seen[m] = True
+                frontier.append(m)
     return numpy.nonzero(seen)[0]
 
 
