@@ -42,6 +42,9 @@ void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, 
             const double* x, const int* incx, const double* beta, double* y, const int* incy);
 void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha, const double* a,
             const int* lda, const double* beta, double* c, const int* ldc);
+// OpenBLAS's thread count, when the BLAS is OpenBLAS (weak: absent from other BLAS).
+void openblas_set_num_threads(int threads) __attribute__((weak));
+int openblas_get_num_threads() __attribute__((weak));
 }
 
 namespace gcd {
@@ -51,6 +54,28 @@ constexpr double kPivotFloor = 1e-12;  // relative to the largest entry of the p
 constexpr int kPanel = 32;             // columns per panel of a front's partial factorisation
 constexpr double kParallelFlops = 2e7;  // factorisation work below which one thread takes it all
 constexpr int kSplitDepth = 8;          // subtrees split at most this often to balance the two threads
+
+// OpenBLAS's own threads kept out for the duration of a factorisation or a solve: this code makes many small
+// BLAS calls, which a threaded BLAS slows down, and runs its own two threads (measured on the stored
+// 26,000-disc step with OpenBLAS at two threads: 19 s per solve with gcd's two threads against 3.3 s with
+// OpenBLAS held to one; 5.6 against 4.0 s with one thread of gcd's).
+class SerialBlas {
+ public:
+  SerialBlas() {
+    if (openblas_get_num_threads != nullptr && openblas_set_num_threads != nullptr) {
+      saved_ = openblas_get_num_threads();
+      if (saved_ > 1) openblas_set_num_threads(1);
+    }
+  }
+  ~SerialBlas() {
+    if (saved_ > 1) openblas_set_num_threads(saved_);
+  }
+  SerialBlas(const SerialBlas&) = delete;
+  SerialBlas& operator=(const SerialBlas&) = delete;
+
+ private:
+  int saved_ = 0;
+};
 
 using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
 using MatrixMap = Eigen::Map<Matrix>;
@@ -111,6 +136,7 @@ class Multifrontal final : public LinearSolver {
       fallback_->solve(b, x);
       return;
     }
+    const SerialBlas serial;
     for (int k = 0; k < n_; ++k) t_[k] = b[perm_[k]];
     if (!parallel_) {
       for (int J : phaseNodes_[0]) forward(J, work_[0].data(), nullptr);
@@ -429,6 +455,7 @@ class Multifrontal final : public LinearSolver {
   }
 
   bool numeric(const double* values) {
+    const SerialBlas serial;
     if (!parallel_) return factorNodes(phaseNodes_[0], values, front_[0].data());
     bool otherOk = true;
     std::thread other([&] { otherOk = factorNodes(phaseNodes_[1], values, front_[1].data()); });
