@@ -1,68 +1,52 @@
-// The --ordering, --cholesky and --lu options of the benchmark tools (gcd-bench, gcd-solve): auto, amd, metis,
-// nesdis; auto, multifrontal, cholmod; supernodal, klu, umfpack.
+// The --ordering, --cholesky and --lu options of the benchmark tools (gcd-bench, gcd-solve): each a table of
+// names and values, read and written by the same three functions.
 #pragma once
 
 #include "solver/SolverSettings.hpp"
 
+#include <cstddef>
 #include <optional>
 #include <string>
 
 namespace gcd::bench {
 
-/// The ordering named `name`, or none for an unknown name.
-inline std::optional<Ordering> parseOrdering(const std::string& name) {
-  if (name == "auto") return Ordering::Auto;
-  if (name == "amd") return Ordering::Amd;
-  if (name == "metis") return Ordering::Metis;
-  if (name == "nesdis") return Ordering::NestedDissection;
+template <class E>
+struct Choice {
+  const char* name;
+  E value;
+};
+
+inline constexpr Choice<Ordering> kOrderings[] = {
+    {"auto", Ordering::Auto}, {"amd", Ordering::Amd}, {"metis", Ordering::Metis},
+    {"nesdis", Ordering::NestedDissection}};
+inline constexpr Choice<ConicCholesky> kConicCholeskys[] = {
+    {"auto", ConicCholesky::Auto}, {"multifrontal", ConicCholesky::Multifrontal},
+    {"cholmod", ConicCholesky::Cholmod}};
+inline constexpr Choice<ForceFormLu> kForceFormLus[] = {
+    {"supernodal", ForceFormLu::Supernodal}, {"klu", ForceFormLu::Klu}, {"umfpack", ForceFormLu::Umfpack}};
+
+/// The value named `name` in `table`, or none for an unknown name.
+template <class E, std::size_t N>
+std::optional<E> parseChoice(const Choice<E> (&table)[N], const std::string& name) {
+  for (const Choice<E>& c : table)
+    if (name == c.name) return c.value;
   return std::nullopt;
 }
 
-/// The option's name of `o`.
-inline const char* orderingName(Ordering o) {
-  switch (o) {
-    case Ordering::Auto: return "auto";
-    case Ordering::Amd: return "amd";
-    case Ordering::Metis: return "metis";
-    case Ordering::NestedDissection: return "nesdis";
-  }
+/// The name of `value` in `table`.
+template <class E, std::size_t N>
+const char* choiceName(const Choice<E> (&table)[N], E value) {
+  for (const Choice<E>& c : table)
+    if (c.value == value) return c.name;
   return "?";
 }
 
-/// The conic Cholesky named `name` (auto, multifrontal, cholmod), or none for an unknown name.
-inline std::optional<ConicCholesky> parseConicCholesky(const std::string& name) {
-  if (name == "auto") return ConicCholesky::Auto;
-  if (name == "multifrontal") return ConicCholesky::Multifrontal;
-  if (name == "cholmod") return ConicCholesky::Cholmod;
-  return std::nullopt;
-}
-
-/// The option's name of `c`.
-inline const char* conicCholeskyName(ConicCholesky c) {
-  switch (c) {
-    case ConicCholesky::Auto: return "auto";
-    case ConicCholesky::Multifrontal: return "multifrontal";
-    case ConicCholesky::Cholmod: return "cholmod";
-  }
-  return "?";
-}
-
-/// The force form's LU named `name` (supernodal, klu, umfpack), or none for an unknown name.
-inline std::optional<ForceFormLu> parseForceFormLu(const std::string& name) {
-  if (name == "supernodal") return ForceFormLu::Supernodal;
-  if (name == "klu") return ForceFormLu::Klu;
-  if (name == "umfpack") return ForceFormLu::Umfpack;
-  return std::nullopt;
-}
-
-/// The option's name of `lu`.
-inline const char* forceFormLuName(ForceFormLu lu) {
-  switch (lu) {
-    case ForceFormLu::Supernodal: return "supernodal";
-    case ForceFormLu::Klu: return "klu";
-    case ForceFormLu::Umfpack: return "umfpack";
-  }
-  return "?";
+/// The names of `table` as a sentence: "a, b or c".
+template <class E, std::size_t N>
+std::string choiceList(const Choice<E> (&table)[N]) {
+  std::string out;
+  for (std::size_t k = 0; k < N; ++k) out += std::string(k == 0 ? "" : k + 1 == N ? " or " : ", ") + table[k].name;
+  return out;
 }
 
 }  // namespace gcd::bench

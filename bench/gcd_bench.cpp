@@ -70,6 +70,15 @@ Options parse(int argc, char** argv) {
       }
       return argv[++a];
     };
+    // `field` = the value of the option's table named by the next argument, or exit naming the choices.
+    const auto choose = [&](const char* option, const auto& table, auto& field) {
+      const auto v = gcd::bench::parseChoice(table, value());
+      if (!v) {
+        std::fprintf(stderr, "gcd-bench: %s must be %s\n", option, gcd::bench::choiceList(table).c_str());
+        std::exit(2);
+      }
+      field = *v;
+    };
     if (arg == "--particles") {
       o.sizes = {std::atoi(value().c_str())};
     } else if (arg == "--triangulation") {
@@ -94,12 +103,7 @@ Options parse(int argc, char** argv) {
         std::exit(2);
       }
     } else if (arg == "--ordering") {
-      const std::optional<gcd::Ordering> ordering = gcd::bench::parseOrdering(value());
-      if (!ordering) {
-        std::fprintf(stderr, "gcd-bench: --ordering must be auto, amd, metis or nesdis\n");
-        std::exit(2);
-      }
-      o.ordering = *ordering;
+      choose("--ordering", gcd::bench::kOrderings, o.ordering);
     } else if (arg == "--threads") {
       o.threads = std::atoi(value().c_str());
       if (o.threads < 0 || o.threads > 64) {
@@ -107,19 +111,9 @@ Options parse(int argc, char** argv) {
         std::exit(2);
       }
     } else if (arg == "--cholesky") {
-      const std::optional<gcd::ConicCholesky> cholesky = gcd::bench::parseConicCholesky(value());
-      if (!cholesky) {
-        std::fprintf(stderr, "gcd-bench: --cholesky must be auto, multifrontal or cholmod\n");
-        std::exit(2);
-      }
-      o.cholesky = *cholesky;
+      choose("--cholesky", gcd::bench::kConicCholeskys, o.cholesky);
     } else if (arg == "--lu") {
-      const std::optional<gcd::ForceFormLu> lu = gcd::bench::parseForceFormLu(value());
-      if (!lu) {
-        std::fprintf(stderr, "gcd-bench: --lu must be supernodal, klu or umfpack\n");
-        std::exit(2);
-      }
-      o.lu = *lu;
+      choose("--lu", gcd::bench::kForceFormLus, o.lu);
     } else if (arg == "--dt") {
       o.dt = std::atof(value().c_str());
       if (!(o.dt > 0)) {
@@ -195,13 +189,9 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
       perFactor > 0 ? r.stepSeconds / perFactor : 0.0, r.solve.residual, r.nonEdgePairs,
-      opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", gcd::bench::orderingName(opt.ordering),
-      gcd::bench::conicCholeskyName(opt.cholesky), gcd::bench::forceFormLuName(opt.lu),
-      [&] {
-        gcd::SolverSettings s;
-        s.threads = opt.threads;
-        return gcd::factorisationThreads(s);
-      }(),
+      opt.triangulation == gcd::TriangulationKind::Regular ? "regular" : "delaunay", gcd::bench::choiceName(gcd::bench::kOrderings, opt.ordering),
+      gcd::bench::choiceName(gcd::bench::kConicCholeskys, opt.cholesky),
+      gcd::bench::choiceName(gcd::bench::kForceFormLus, opt.lu), gcd::factorisationThreads(opt.threads),
       porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
       r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), jsonNumber(kkt.equilibrium).c_str(),
       jsonNumber(kkt.cone).c_str(), jsonNumber(kkt.penetration).c_str(), jsonNumber(kkt.complementarity).c_str(),

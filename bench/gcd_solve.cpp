@@ -52,16 +52,16 @@ int main(int argc, char** argv) {
     } else if (arg == "--write-solution" && a + 1 < argc) {
       solutionPath = argv[++a];
     } else if (arg == "--ordering" && a + 1 < argc) {
-      ordering = gcd::bench::parseOrdering(argv[++a]);
+      ordering = gcd::bench::parseChoice(gcd::bench::kOrderings, argv[++a]);
       if (!ordering) usage();
     } else if (arg == "--threads" && a + 1 < argc) {
       threads = std::atoi(argv[++a]);
       if (threads < 0) usage();
     } else if (arg == "--cholesky" && a + 1 < argc) {
-      cholesky = gcd::bench::parseConicCholesky(argv[++a]);
+      cholesky = gcd::bench::parseChoice(gcd::bench::kConicCholeskys, argv[++a]);
       if (!cholesky) usage();
     } else if (arg == "--lu" && a + 1 < argc) {
-      lu = gcd::bench::parseForceFormLu(argv[++a]);
+      lu = gcd::bench::parseChoice(gcd::bench::kForceFormLus, argv[++a]);
       if (!lu) usage();
     } else if (arg == "--history") {
       history = true;

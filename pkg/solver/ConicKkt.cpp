@@ -21,7 +21,7 @@ std::unique_ptr<LinearSolver> makeConicCholesky(const SolverSettings& settings, 
   const bool cholmod = settings.conicCholesky == ConicCholesky::Cholmod ||
                        (settings.conicCholesky == ConicCholesky::Auto && cones);
   return cholmod ? makeCholmodSolver(settings.ordering)
-                 : makeMultifrontalCholeskySolver(settings.ordering, factorisationThreads(settings));
+                 : makeMultifrontalCholeskySolver(settings.ordering, factorisationThreads(settings.threads));
 }
 
 bool hasSecondOrderCones(const ConicProblem& problem) {

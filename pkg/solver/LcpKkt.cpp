@@ -5,13 +5,13 @@
 #include <limits>
 
 namespace gcd {
+namespace {
+
 // The force form's LU (SolverSettings::forceFormLu). Measured per factorisation on stored steps (gcd-solve
 // --lu, nu = 0, the same iterates with each), supernodal / KLU / UMFPACK: the 1,500-disc column's first step at
 // 25 steps 9.2 / 58 / - ms, its 5th and 8th steps (8.4 and 12 potential contacts per unknown) 57 / - / 126 and
 // 71 / - / 169 ms; gcd-bench's settled deposits (--dilation 0) 1,500 discs 2.1 / 5.5 ms, 10,000 discs 28 / - /
 // 105 ms, 3D 1,000 spheres 26 / - / 53 ms.
-namespace {
-
 std::unique_ptr<LinearSolver> makeForceFormLu(const SolverSettings& settings) {
   if (settings.dense) return makeDenseSolver();
   switch (settings.forceFormLu) {
@@ -19,7 +19,7 @@ std::unique_ptr<LinearSolver> makeForceFormLu(const SolverSettings& settings) {
     case ForceFormLu::Umfpack: return makeUmfpackSolver(true);
     case ForceFormLu::Supernodal: break;
   }
-  return makeSupernodalLuSolver(settings.ordering, factorisationThreads(settings));
+  return makeSupernodalLuSolver(settings.ordering, factorisationThreads(settings.threads));
 }
 
 }  // namespace

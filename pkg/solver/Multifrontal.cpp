@@ -278,7 +278,7 @@ class Multifrontal final : public LinearSolver {
     for (int J = 0; J < ns; ++J)
       if (parent_[J] >= 0) children_[fill[parent_[J]]++] = J;
     relStart_.assign(static_cast<size_t>(ns) + 1, 0);
-    for (int J = 0; J < ns; ++J) relStart_[J + 1] = relStart_[J] + (pi_[J + 1] - pi_[J]) - (super_[J + 1] - super_[J]);
+    for (int J = 0; J < ns; ++J) relStart_[J + 1] = relStart_[J] + static_cast<int>(updateRows(J));
     rel_.resize(static_cast<size_t>(relStart_[ns]));
     std::vector<int> where(n_, -1);
     for (int P = 0; P < ns; ++P) {
@@ -359,8 +359,7 @@ class Multifrontal final : public LinearSolver {
       }
     }
     for (auto& nodes : phaseNodes_) nodes.clear();
-    for (int J = 0; J < ns; ++J) phaseNodes_[parallel_ ? phase_[J] : 0].push_back(J);
-    if (!parallel_) std::fill(phase_.begin(), phase_.end(), 0);
+    for (int J = 0; J < ns; ++J) phaseNodes_[phase_[J]].push_back(J);  // all phase 0 unless parallel
     topColumn_.assign(n_, 0);
     topRows_.clear();
     for (int J : phaseNodes_[2])
@@ -422,7 +421,7 @@ class Multifrontal final : public LinearSolver {
     const int ns = static_cast<int>(super_.size()) - 1;
     std::vector<int> inverse(n_);
     for (int k = 0; k < n_; ++k) inverse[perm_[k]] = k;
-    std::vector<int> super(static_cast<size_t>(p.nnz())), offset(static_cast<size_t>(p.nnz()));
+    std::vector<int> super(static_cast<size_t>(p.nnz()));
     std::vector<int> where(n_, -1);
     // Row positions within each supernode's row list, looked up per supernode (entries bucketed first).
     entryStart_.assign(static_cast<size_t>(ns) + 1, 0);
@@ -478,7 +477,7 @@ class Multifrontal final : public LinearSolver {
       for (int q = entryStart_[J]; q < entryStart_[J + 1]; ++q) f[entryOffset_[q]] += values[entrySource_[q]];
       for (int c = childStart_[J]; c < childStart_[J + 1]; ++c) {
         const int C = children_[c];
-        const int mC = (pi_[C + 1] - pi_[C]) - (super_[C + 1] - super_[C]);
+        const int mC = static_cast<int>(updateRows(C));
         const int* rel = &rel_[relStart_[C]];
         const double* u = &updates_[updateAt_[C]];
         for (int jj = 0; jj < mC; ++jj) {

@@ -36,8 +36,8 @@ void validate(const SolverSettings& s) {
   require(s.threads >= 0 && s.threads <= 64, "threads", s.threads, "[0, 64]");
 }
 
-int factorisationThreads(const SolverSettings& s) {
-  return std::min(2, s.threads > 0 ? s.threads : std::max(1, omp_get_max_threads()));
+int factorisationThreads(int threads) {
+  return std::min(2, threads > 0 ? threads : std::max(1, omp_get_max_threads()));
 }
 
 bool operator==(const SolverSettings& a, const SolverSettings& b) {

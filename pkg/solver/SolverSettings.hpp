@@ -85,8 +85,9 @@ struct SolverSettings {
 /// @throws InputError naming the setting, its value and its range.
 void validate(const SolverSettings& settings);
 
-/// The threads gcd's factorisations take for `settings.threads` (1 or 2; 0: OpenMP's thread count, at most 2).
-int factorisationThreads(const SolverSettings& settings);
+/// The threads gcd's factorisations take for the setting `threads` (SolverSettings::threads): 1 or 2 (0:
+/// OpenMP's thread count, at most 2).
+int factorisationThreads(int threads);
 
 /// Every field equal (a solver built with `a` behaves as one built with `b`).
 bool operator==(const SolverSettings& a, const SolverSettings& b);
