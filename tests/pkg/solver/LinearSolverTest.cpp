@@ -20,6 +20,26 @@ struct Sparse {
   Eigen::MatrixXd dense;
 };
 
+// The sparse form of `a`: every entry of its symmetric pattern (a(i, j) or a(j, i) nonzero, and the
+// diagonal), the upper triangle only when `upper`.
+Sparse fromDense(const Eigen::MatrixXd& a, bool upper) {
+  const int n = static_cast<int>(a.rows());
+  Sparse s;
+  s.dense = a;
+  s.pattern.n = n;
+  s.pattern.upper = upper;
+  s.pattern.colPtr.assign(1, 0);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i)
+      if ((a(i, j) != 0.0 || a(j, i) != 0.0 || i == j) && (!upper || i <= j)) {
+        s.pattern.rowIdx.push_back(i);
+        s.values.push_back(a(i, j));
+      }
+    s.pattern.colPtr.push_back(static_cast<int>(s.pattern.rowIdx.size()));
+  }
+  return s;
+}
+
 Sparse makeMatrix(int n, bool symmetric, unsigned seed, double shift) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -31,20 +51,7 @@ Sparse makeMatrix(int n, bool symmetric, unsigned seed, double shift) {
         a(j, i) = symmetric ? a(i, j) : u(rng);
       }
   for (int i = 0; i < n; ++i) a(i, i) = shift + a.row(i).cwiseAbs().sum();  // diagonally dominant
-  Sparse s;
-  s.dense = a;
-  s.pattern.n = n;
-  s.pattern.upper = symmetric;
-  s.pattern.colPtr.assign(1, 0);
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i)
-      if ((a(i, j) != 0.0 || a(j, i) != 0.0 || i == j) && (!symmetric || i <= j)) {
-        s.pattern.rowIdx.push_back(i);
-        s.values.push_back(a(i, j));
-      }
-    s.pattern.colPtr.push_back(static_cast<int>(s.pattern.rowIdx.size()));
-  }
-  return s;
+  return fromDense(a, symmetric);
 }
 
 void expectSolves(LinearSolver& solver, const Sparse& m, unsigned seed) {
@@ -186,30 +193,18 @@ TEST(LinearSolver, SupernodalLuSolvesUnsymmetricWithSymmetricPattern) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const auto build = [&](double shift) {
-    Sparse m;
-    m.dense = Eigen::MatrixXd::Zero(n, n);
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
     for (int y = 0; y < side; ++y)
       for (int x = 0; x < side; ++x)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             if (x + dx < 0 || x + dx >= side || y + dy < 0 || y + dy >= side) continue;
-            for (int a = 0; a < dofs; ++a)
-              for (int b = 0; b < dofs; ++b)
-                m.dense(((y * side + x) * dofs) + a, (((y + dy) * side + x + dx) * dofs) + b) = u(rng);
+            for (int i = 0; i < dofs; ++i)
+              for (int j = 0; j < dofs; ++j)
+                a(((y * side + x) * dofs) + i, (((y + dy) * side + x + dx) * dofs) + j) = u(rng);
           }
-    for (int i = 0; i < n; ++i) m.dense(i, i) = shift + m.dense.row(i).cwiseAbs().sum();
-    m.pattern.n = n;
-    m.pattern.upper = false;
-    m.pattern.colPtr.assign(1, 0);
-    for (int j = 0; j < n; ++j) {
-      for (int i = 0; i < n; ++i)
-        if (m.dense(i, j) != 0.0) {
-          m.pattern.rowIdx.push_back(i);
-          m.values.push_back(m.dense(i, j));
-        }
-      m.pattern.colPtr.push_back(static_cast<int>(m.pattern.rowIdx.size()));
-    }
-    return m;
+    for (int i = 0; i < n; ++i) a(i, i) = shift + a.row(i).cwiseAbs().sum();
+    return fromDense(a, false);
   };
   const Sparse m = build(0.5), next = build(1e-3);
   ASSERT_EQ(next.pattern.rowIdx, m.pattern.rowIdx);
@@ -270,24 +265,13 @@ TEST(LinearSolver, SupernodalLuWithTwoThreadsMatchesOne) {
 // and KLU factorises it, and the next factorisation of the pattern too.
 TEST(LinearSolver, SupernodalLuFallsBackToKluWithoutAUsablePivot) {
   const int n = 40;
-  Sparse m;
-  m.dense = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i + 1 < n; i += 2) {
-    m.dense(i, i + 1) = 1.0 + 0.01 * i;
-    m.dense(i + 1, i) = 2.0;
-    m.dense(i + 1, i + 1) = 0.5;
+    a(i, i + 1) = 1.0 + 0.01 * i;
+    a(i + 1, i) = 2.0;
+    a(i + 1, i + 1) = 0.5;
   }
-  m.pattern.n = n;
-  m.pattern.upper = false;
-  m.pattern.colPtr.assign(1, 0);
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i)
-      if ((i / 2) == (j / 2)) {
-        m.pattern.rowIdx.push_back(i);
-        m.values.push_back(m.dense(i, j));
-      }
-    m.pattern.colPtr.push_back(static_cast<int>(m.pattern.rowIdx.size()));
-  }
+  const Sparse m = fromDense(a, false);  // 2 x 2 blocks, the zero pivots included
   auto solver = makeSupernodalLuSolver(Ordering::Amd);
   solver->analyse(m.pattern);
   expectSolves(*solver, m, 14);
