@@ -32,7 +32,7 @@ find_library(AMD_LIBRARY amd REQUIRED)
 find_library(COLAMD_LIBRARY colamd REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 # The BLAS CHOLMOD itself calls (libsuitesparse-dev depends on a libblas.so): the dense kernels of the
-# supernodal LU (pkg/solver/SupernodalLu.cpp).
+# multifrontal factorisations (pkg/solver/Multifrontal.cpp).
 find_library(BLAS_LIBRARY blas REQUIRED)
 # libgomp (linked only, no -fopenmp: gcd's own code stays serial) to keep CHOLMOD's OpenMP loop serial
 # (pkg/solver/CholmodSolver.cpp).

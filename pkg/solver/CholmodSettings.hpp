@@ -1,5 +1,5 @@
-// CHOLMOD settings shared by the Cholesky (CholmodSolver.cpp) and the supernodal LU (SupernodalLu.cpp), which
-// both take CHOLMOD's supernodal analysis. Included by those two sources only (it needs cholmod.h).
+// CHOLMOD settings shared by CHOLMOD's Cholesky (CholmodSolver.cpp) and gcd's multifrontal factorisations
+// (Multifrontal.cpp), which both take CHOLMOD's supernodal analysis. Included by those two sources only (it needs cholmod.h).
 #pragma once
 
 #include "solver/SolverSettings.hpp"
