@@ -1,5 +1,6 @@
 // CHOLMOD settings shared by CHOLMOD's Cholesky (CholmodSolver.cpp) and gcd's multifrontal factorisations
-// (Multifrontal.cpp), which both take CHOLMOD's supernodal analysis. Included by those two sources only (it needs cholmod.h).
+// (Multifrontal.cpp), which both take CHOLMOD's supernodal analysis. Included by those two sources only (it
+// needs cholmod.h).
 #pragma once
 
 #include "solver/SolverSettings.hpp"
