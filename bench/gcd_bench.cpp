@@ -22,6 +22,7 @@
 //            --export DIR (writes the program of every solve to DIR/bench-N.json, -stepK with --steps, docs/problem-format.md)
 #include "OrderingOption.hpp"
 #include "ContactDynamics.hpp"
+#include "InputError.hpp"
 #include "SphereDynamics.hpp"
 #include "StepCheck.hpp"
 #include "util/Packing.hpp"
@@ -231,10 +232,8 @@ auto runSteps(const Options& opt, int n, Dynamics& dynamics, Scene& scene) {
   return r;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const Options opt = parse(argc, argv);
+// Every size of opt.sizes: a deposit, its timed step(s), one JSON line.
+void benchmark(const Options& opt) {
   for (int n : opt.sizes) {
     const auto tp = std::chrono::steady_clock::now();
     if (opt.dimension == 3) {
@@ -276,6 +275,18 @@ int main(int argc, char** argv) {
     const gcd::StepResult r = runSteps(opt, n, dynamics, scene);
     const Check kkt = check(gcd::checkKkt(scene, settings, r), r, opt.dilation < 0);
     print(n, opt, r, kkt, gcd::porosity(scene.discs, spec.width, 0.8 * h), prepSeconds, settings.dt);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options opt = parse(argc, argv);
+  try {
+    benchmark(opt);
+  } catch (const gcd::InputError& e) {
+    std::fprintf(stderr, "gcd-bench: %s\n", e.what());
+    return 2;
   }
   return 0;
 }

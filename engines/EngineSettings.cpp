@@ -89,6 +89,7 @@ const std::vector<Attribute>& table() {
       plain<double>("minGap", [](EngineSettings& e) -> double& { return e.step.contacts.minGap; }),
       plain<int>("verifyRounds", [](EngineSettings& e) -> int& { return e.step.contacts.verifyRounds; }),
       plain<double>("verifyOverlap", [](EngineSettings& e) -> double& { return e.step.contacts.verifyOverlap; }),
+      plain<int>("maxPairsPerGrain", [](EngineSettings& e) -> int& { return e.step.contacts.maxPairsPerGrain; }),
       choice<TriangulationKind>("triangulation",
                                 [](EngineSettings& e) -> TriangulationKind& { return e.step.contacts.triangulation; },
                                 {{"regular", TriangulationKind::Regular}, {"delaunay", TriangulationKind::Delaunay}}),

@@ -88,6 +88,7 @@ SphereReach sphereStepReach(const SphereScene& scene, const StepSettings& s) {
   reach.reachFactor = s.contacts.reachFactor;
   reach.absoluteReach = s.contacts.absoluteReach;
   reach.minGap = s.contacts.minGap;
+  reach.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
   reach.allEdges = s.contacts.edges == EdgePolicy::Always ||
                    (s.contacts.edges == EdgePolicy::Auto && s.mode == StepMode::Static);
   reach.sphereReach.resize(scene.spheres.size());

@@ -61,6 +61,7 @@ ReachInput stepReach(const Scene& scene, const StepSettings& s) {
   reach.reachFactor = s.contacts.reachFactor;
   reach.absoluteReach = s.contacts.absoluteReach;
   reach.minGap = s.contacts.minGap;
+  reach.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
   reach.allEdges = s.contacts.edges == EdgePolicy::Always ||
                    (s.contacts.edges == EdgePolicy::Auto && s.mode == StepMode::Static);
   reach.discReach.resize(scene.discs.size());

@@ -2,6 +2,9 @@
 // (lines, planes) with `point` and `normal`, pairs with i, j, wall, normal and gap.
 #pragma once
 
+#include "InputError.hpp"
+
+#include <sstream>
 #include <vector>
 
 namespace gcd {
@@ -21,6 +24,30 @@ template <class Reach, class Vec>
 double gapCriterion(const Reach& reach, double rMean, const Vec& ui, const Vec& uj) {
   return reach.reachFactor * (ui - uj).norm() + reach.absoluteReach * (ui.norm() + uj.norm()) +
          reach.minGap * rMean;
+}
+
+/// The grain-grain pairs a search of `grains` grains may return (ContactSettings::maxPairsPerGrain).
+inline long pairLimit(int grains, int maxPairsPerGrain) {
+  return static_cast<long>(grains) * maxPairsPerGrain;
+}
+
+/// The InputError of a search that found more than pairLimit pairs: it names the grain of the longest free
+/// flight (`reach`, per grain), in mean radii, and the setting. `kind`: "disc" or "sphere".
+template <class Grain, class Vec>
+[[noreturn]] void throwTooManyPairs(const char* kind, const std::vector<Grain>& grains, const std::vector<Vec>& reach,
+                                    double rMean, int maxPairsPerGrain) {
+  size_t fastest = 0;
+  for (size_t i = 1; i < reach.size(); ++i)
+    if (reach[i].norm() > reach[fastest].norm()) fastest = i;
+  std::ostringstream os;
+  os.precision(3);
+  os << "the time step is too long for this scene: more than " << maxPairsPerGrain << " potential contacts per "
+     << kind << " (contacts.maxPairsPerGrain = " << maxPairsPerGrain << ", allowed range [1, inf)) lie within the "
+     << kind << "s' free flight over one step, " << pairLimit(static_cast<int>(grains.size()), maxPairsPerGrain)
+     << " for " << grains.size() << " " << kind << "s; the longest, of " << kind << " " << grains[fastest].id
+     << " (index " << fastest << "), is " << reach[fastest].norm() / rMean
+     << " mean radii. Shorten the time step (dt), or raise maxPairsPerGrain";
+  throw InputError(os.str());
 }
 
 /// `pair` (grain i with grain j or wall w) with its normal and gap recomputed from the positions in

@@ -53,10 +53,14 @@ void findPotentialContactsBruteForce(const Scene& scene, const ReachInput& reach
   out.clear();
   const double rMean = meanRadius(scene);
   const int n = static_cast<int>(scene.discs.size());
+  const long limit = pairLimit(n, reach.maxPairsPerGrain);
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
       const auto c = grainPair<PotentialContact>(i, j, scene.discs, scene.walls);
-      if (c.gap <= discPairCutoff(reach, rMean, i, j)) out.push_back(c);
+      if (c.gap > discPairCutoff(reach, rMean, i, j)) continue;
+      if (static_cast<long>(out.size()) == limit)
+        throwTooManyPairs("disc", scene.discs, reach.discReach, rMean, reach.maxPairsPerGrain);
+      out.push_back(c);
     }
   appendWallContacts(scene, reach, rMean, out);
 }
@@ -90,12 +94,13 @@ struct PotentialContactFinder::Impl {
     double rMax = 0.0;
     for (const Disc& d : scene.discs) rMax = std::max(rMax, d.radius);
     const auto neighbours = [&](int k, auto&& f) { adjacency.forEach(k, f); };
-    searchPairs(
-        n, rMax, reach.reachFactor + reach.absoluteReach, reach.minGap * rMean,
-        [&](int k) -> const Vec2& { return scene.discs[k].pos; }, [&](int k) { return scene.discs[k].radius; },
-        [&](int k) { return reach.discReach[k].norm(); },
-        [&](int i, int k) { return discPairCutoff(reach, rMean, i, k); }, searchRadius, neighbours, reach.allEdges,
-        work, pairs);
+    if (!searchPairs(
+            n, rMax, reach.reachFactor + reach.absoluteReach, reach.minGap * rMean,
+            [&](int k) -> const Vec2& { return scene.discs[k].pos; }, [&](int k) { return scene.discs[k].radius; },
+            [&](int k) { return reach.discReach[k].norm(); },
+            [&](int i, int k) { return discPairCutoff(reach, rMean, i, k); }, searchRadius, neighbours,
+            reach.allEdges, pairLimit(n, reach.maxPairsPerGrain), work, pairs))
+      throwTooManyPairs("disc", scene.discs, reach.discReach, rMean, reach.maxPairsPerGrain);
     for (const CandidatePair& pr : pairs) {
       out.push_back(grainPair<PotentialContact>(pr.i, pr.j, scene.discs, scene.walls));
       if (!pr.edge) ++nonEdge;

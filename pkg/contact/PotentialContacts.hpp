@@ -64,6 +64,12 @@ struct ContactSettings {
   /// one more solve instead of a penetration. Ranges >= 0.
   int verifyRounds = 3;
   double verifyOverlap = 1e-4;
+  /// Grain-grain pairs a search may return, per grain on average: a time step so long that every grain's
+  /// free flight reaches hundreds of others (10,000 discs in 4 steps of a collapsing column: all 5*10^7
+  /// pairs) is refused with an InputError naming the fastest grain, instead of assembling a program that
+  /// does not fit in memory. At 1,500 discs, 66 per grain (every grain's free flight 2.4 column widths)
+  /// still solve in 4 s. Range >= 1.
+  int maxPairsPerGrain = 100;
 };
 
 /// One potential contact. For disc-disc, normal = (x_j - x_i)/|x_j - x_i| points from disc i to disc j; for
@@ -84,6 +90,7 @@ struct ReachInput {
   double absoluteReach = 0.5;
   double minGap = 0.1;          ///< in mean radii
   bool allEdges = false;        ///< add every triangulation edge whatever its gap
+  int maxPairsPerGrain = 100;   ///< ContactSettings::maxPairsPerGrain
 };
 
 class PotentialContactFinder {
@@ -94,7 +101,8 @@ class PotentialContactFinder {
   PotentialContactFinder& operator=(const PotentialContactFinder&) = delete;
 
   /// All disc-disc pairs (i < j, sorted by i then j) and then disc-wall pairs (sorted by wall then disc)
-  /// within the criterion. Deterministic.
+  /// within the criterion. Deterministic. InputError when the disc-disc pairs exceed
+  /// reach.maxPairsPerGrain per disc.
   void find(const Scene& scene, const ReachInput& reach, TriangulationKind kind,
             std::vector<PotentialContact>& out);
 
@@ -107,7 +115,7 @@ class PotentialContactFinder {
   long nonEdgePairs_ = 0;
 };
 
-/// The same criterion by O(n^2) brute force: the reference for tests.
+/// The same criterion by O(n^2) brute force: the reference for tests (and the same InputError).
 void findPotentialContactsBruteForce(const Scene& scene, const ReachInput& reach,
                                      std::vector<PotentialContact>& out);
 

@@ -51,10 +51,14 @@ void findSphereContactsBruteForce(const SphereScene& scene, const SphereReach& r
   out.clear();
   const double rMean = meanRadius(scene);
   const int n = static_cast<int>(scene.spheres.size());
+  const long limit = pairLimit(n, reach.maxPairsPerGrain);
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
       const auto c = grainPair<SphereContact>(i, j, scene.spheres, scene.walls);
-      if (c.gap <= spherePairCutoff(reach, rMean, i, j)) out.push_back(c);
+      if (c.gap > spherePairCutoff(reach, rMean, i, j)) continue;
+      if (static_cast<long>(out.size()) == limit)
+        throwTooManyPairs("sphere", scene.spheres, reach.sphereReach, rMean, reach.maxPairsPerGrain);
+      out.push_back(c);
     }
   appendWallContacts(scene, reach, rMean, out);
 }
@@ -85,12 +89,13 @@ struct SphereContactFinder::Impl {
     double rMax = 0.0;
     for (const Sphere& s : scene.spheres) rMax = std::max(rMax, s.radius);
     const auto neighbours = [&](int k, auto&& f) { adjacency.forEach(k, f); };
-    searchPairs(
-        n, rMax, reach.reachFactor + reach.absoluteReach, reach.minGap * rMean,
-        [&](int k) -> const Vec3& { return scene.spheres[k].pos; }, [&](int k) { return scene.spheres[k].radius; },
-        [&](int k) { return reach.sphereReach[k].norm(); },
-        [&](int i, int k) { return spherePairCutoff(reach, rMean, i, k); }, searchRadius, neighbours, reach.allEdges,
-        work, pairs);
+    if (!searchPairs(
+            n, rMax, reach.reachFactor + reach.absoluteReach, reach.minGap * rMean,
+            [&](int k) -> const Vec3& { return scene.spheres[k].pos; }, [&](int k) { return scene.spheres[k].radius; },
+            [&](int k) { return reach.sphereReach[k].norm(); },
+            [&](int i, int k) { return spherePairCutoff(reach, rMean, i, k); }, searchRadius, neighbours,
+            reach.allEdges, pairLimit(n, reach.maxPairsPerGrain), work, pairs))
+      throwTooManyPairs("sphere", scene.spheres, reach.sphereReach, rMean, reach.maxPairsPerGrain);
     for (const CandidatePair& pr : pairs) {
       out.push_back(grainPair<SphereContact>(pr.i, pr.j, scene.spheres, scene.walls));
       if (!pr.edge) ++nonEdge;

@@ -35,6 +35,7 @@ struct SphereReach {
   double absoluteReach = 0.5;
   double minGap = 0.1;            ///< in mean radii
   bool allEdges = false;          ///< add every triangulation edge whatever its gap
+  int maxPairsPerGrain = 100;     ///< ContactSettings::maxPairsPerGrain
 };
 
 class SphereContactFinder {
@@ -44,7 +45,8 @@ class SphereContactFinder {
   SphereContactFinder(const SphereContactFinder&) = delete;
   SphereContactFinder& operator=(const SphereContactFinder&) = delete;
 
-  /// All potential contacts: sphere pairs sorted by (i, j), then wall pairs by wall and sphere.
+  /// All potential contacts: sphere pairs sorted by (i, j), then wall pairs by wall and sphere. InputError
+  /// when the sphere pairs exceed reach.maxPairsPerGrain per sphere.
   void find(const SphereScene& scene, const SphereReach& reach, TriangulationKind kind,
             std::vector<SphereContact>& out);
   /// Sphere pairs of the last find() that are not edges of the triangulation.
@@ -56,7 +58,7 @@ class SphereContactFinder {
   long nonEdgePairs_ = 0;
 };
 
-/// The same criterion by O(n^2) brute force: the reference for tests.
+/// The same criterion by O(n^2) brute force: the reference for tests (and the same InputError).
 void findSphereContactsBruteForce(const SphereScene& scene, const SphereReach& reach, std::vector<SphereContact>& out);
 
 /// Gap cutoffs of the criterion for spheres i, j and for sphere i and wall w.

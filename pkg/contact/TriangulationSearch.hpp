@@ -4,8 +4,8 @@
 // From every site i a depth-first search over the triangulation's edges, restricted to the ball of radius
 // searchRadius(r_i, r_max, C_i) around centre i, visits every site whose cell the segment from i to a
 // partner within the criterion can cross; the pair is kept when its gap is within the criterion. A pair is
-// searched from its endpoint with the larger free-flight reach: c_ij <= C_i = (reachFactor + absoluteReach)
-// 2 |u_i| + minGap rMean whenever |u_i| >= |u_j|.
+// searched from its endpoint with the larger free-flight reach (of equal reaches, the smaller index):
+// c_ij <= C_i = (reachFactor + absoluteReach) 2 |u_i| + minGap rMean whenever |u_i| >= |u_j|.
 #pragma once
 
 #include <algorithm>
@@ -60,15 +60,16 @@ struct PairSearchWork {
   std::vector<int> stack;
 };
 
-/// Every pair within the criterion, sorted by (i, j), each once.
+/// Every pair within the criterion, sorted by (i, j), each once; false (and `pairs` incomplete) as soon as more
+/// than maxPairs are found (with allEdges, an edge within the criterion counts twice).
 ///   pos(k): centre (an Eigen vector); radius(k); reachNorm(k) = |u_k|; cutoff(i, k) = c_ik;
 ///   searchRadius(r_i, r_max, C_i); forEachNeighbour(k, f): f(m) for every finite triangulation neighbour m
 ///   of site k, in a fixed order. allEdges: every triangulation edge is a pair too. sourceReach = the
 ///   C_i factors (reachFactor + absoluteReach, minGap rMean).
 template <class Pos, class Radius, class ReachNorm, class Cutoff, class SearchRadius, class Neighbours>
-void searchPairs(int n, double rMax, double reachCoefficient, double minGapLength, Pos pos, Radius radius,
+bool searchPairs(int n, double rMax, double reachCoefficient, double minGapLength, Pos pos, Radius radius,
                  ReachNorm reachNorm, Cutoff cutoff, SearchRadius searchRadius, Neighbours forEachNeighbour,
-                 bool allEdges, PairSearchWork& work, std::vector<CandidatePair>& pairs) {
+                 bool allEdges, long maxPairs, PairSearchWork& work, std::vector<CandidatePair>& pairs) {
   std::vector<int>& stamp = work.stamp;
   std::vector<char>& isEdge = work.isEdge;
   std::vector<int>& stack = work.stack;
@@ -97,7 +98,8 @@ void searchPairs(int n, double rMax, double reachCoefficient, double minGapLengt
         stamp[k] = i + 1;
         isEdge[k] = source ? 1 : 0;
         if ((pos(k) - pi).squaredNorm() > rs2) return;
-        if (reachNorm(k) <= ui) {
+        const double uk = reachNorm(k);
+        if (uk < ui || (uk == ui && k > i)) {  // searched from one end only (equal reach: the smaller index)
           const double gap = (pos(k) - pi).norm() - ri - radius(k);
           if (gap <= cutoff(i, k)) pairs.push_back({std::min(i, k), std::max(i, k), isEdge[k]});
         }
@@ -105,12 +107,14 @@ void searchPairs(int n, double rMax, double reachCoefficient, double minGapLengt
       });
       source = false;
     }
+    if (static_cast<long>(pairs.size()) > maxPairs) return false;
   }
   std::sort(pairs.begin(), pairs.end(),
             [](const CandidatePair& a, const CandidatePair& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
   pairs.erase(std::unique(pairs.begin(), pairs.end(),
                           [](const CandidatePair& a, const CandidatePair& b) { return a.i == b.i && a.j == b.j; }),
               pairs.end());
+  return true;
 }
 
 }  // namespace gcd

@@ -117,6 +117,8 @@ void validateSettings(const StepSettings& s) {
   if (!(s.contacts.minGap >= 0 && std::isfinite(s.contacts.minGap)))
     fail(who, "contacts.minGap", s.contacts.minGap, "[0, inf)");
   if (!(s.contacts.verifyRounds >= 0)) fail(who, "contacts.verifyRounds", s.contacts.verifyRounds, "[0, inf)");
+  if (!(s.contacts.maxPairsPerGrain >= 1))
+    fail(who, "contacts.maxPairsPerGrain", s.contacts.maxPairsPerGrain, "[1, inf)");
   if (!(s.contacts.verifyOverlap >= 0 && std::isfinite(s.contacts.verifyOverlap)))
     fail(who, "contacts.verifyOverlap", s.contacts.verifyOverlap, "[0, inf)");
   if (!std::isfinite(s.dilation))

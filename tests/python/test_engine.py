@@ -198,6 +198,27 @@ def test_unconverged_step_raises_and_moves_nothing(O):
     assert snapshot(O) != before
 
 
+def test_a_time_step_whose_free_flight_reaches_the_whole_column_is_refused(O):
+    # 150 discs, one step as long as the whole collapse: every disc's free flight spans the column, and all
+    # 11,175 pairs (74.5 per disc) would be potential contacts. Refused above maxPairsPerGrain, nothing moved.
+    col = collapse.buildColumn(O, particles=150, settleSteps=0, verbose=False)
+    O.bodies.erase(col.gate)
+    engine = gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0))
+    assert engine.maxPairsPerGrain == 100
+    with pytest.raises(ValueError, match=r"maxPairsPerGrain = 0 is outside its allowed range \[1, inf\)"):
+        engine.maxPairsPerGrain = 0
+    engine.maxPairsPerGrain = 50
+    O.engines = [engine]
+    O.dt = 4.0 * math.sqrt(col.height(O) / 9.81)
+    before = snapshot(O)
+    with pytest.raises(RuntimeError, match=r"time step is too long.*more than 50 potential contacts per disc"):
+        O.step()
+    assert snapshot(O) == before and O.iter == 0
+    engine.maxPairsPerGrain = 100  # all pairs allowed: the step is taken
+    O.step()
+    assert O.iter == 1 and engine.info()["potentialContacts"] >= 150 * 149 // 2
+
+
 def test_column_of_200_discs_runs_without_penetration(O):
     col = collapse.buildColumn(O, particles=200, verbose=False)
     h0 = col.height(O)

@@ -4,6 +4,7 @@
 #include "assembly/StepAssembler.hpp"
 #include "contact/MissedContacts.hpp"
 #include "contact/PotentialContacts.hpp"
+#include "InputError.hpp"
 
 #include <gtest/gtest.h>
 
@@ -82,6 +83,40 @@ TEST(PotentialContacts, FastDiluteGasMatchesBruteForce) {
     finder.find(scene, stepReach(scene, s), kind, found);
     EXPECT_GT(finder.nonEdgePairs(), 0) << "the test should exercise pairs beyond triangulation edges";
   }
+}
+
+// A time step whose free flight reaches every other disc: all 179,700 pairs of 600 discs are potential
+// contacts, 300 per disc. Refused above maxPairsPerGrain (triangulation search and brute force alike, naming
+// the disc of the longest free flight); found in full, the same as brute force, once the limit allows them.
+TEST(PotentialContacts, AStepWhoseFreeFlightReachesEveryDiscIsRefusedAboveTheLimit) {
+  Scene scene = randomPacking(600, 1, 0.0);
+  scene.discs[17].vel = Vec2(50.0, 0.0);  // the longest free flight
+  StepSettings s;
+  s.dt = 10.0;
+  s.gravity = Vec3(0, -9.81, 0.0);
+  ReachInput reach = stepReach(scene, s);
+  EXPECT_EQ(reach.maxPairsPerGrain, 100);
+  std::vector<PotentialContact> found;
+  PotentialContactFinder finder;
+  const std::string fastest = "disc " + std::to_string(scene.discs[17].id) + " (index 17)";
+  for (TriangulationKind kind : {TriangulationKind::Regular, TriangulationKind::Delaunay}) {
+    try {
+      finder.find(scene, reach, kind, found);
+      ADD_FAILURE() << "no InputError";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("contacts.maxPairsPerGrain = 100"), std::string::npos) << what;
+      EXPECT_NE(what.find(fastest), std::string::npos) << what;
+    }
+  }
+  EXPECT_THROW(findPotentialContactsBruteForce(scene, reach, found), InputError);
+  reach.maxPairsPerGrain = 300;  // exactly all pairs: 600 * 299.5 < 600 * 300
+  finder.find(scene, reach, TriangulationKind::Regular, found);
+  long pairs = 0;
+  for (const PotentialContact& c : found) pairs += c.wall < 0 ? 1 : 0;
+  EXPECT_EQ(pairs, 600L * 599 / 2);
+  s.contacts.maxPairsPerGrain = 300;
+  expectSameAsBruteForce(scene, s, TriangulationKind::Delaunay);
 }
 
 TEST(PotentialContacts, TinyAndCollinearScenesUseBruteForce) {

@@ -5,6 +5,7 @@
 
 #include "assembly/SphereAssembler.hpp"
 #include "contact/SphereContacts.hpp"
+#include "InputError.hpp"
 
 #include <gtest/gtest.h>
 
@@ -79,6 +80,34 @@ TEST(SphereContacts, FastDiluteGasMatchesBruteForce) {
   s.dt = 0.05;
   for (TriangulationKind kind : {TriangulationKind::Regular, TriangulationKind::Delaunay})
     EXPECT_GT(expectSameAsBruteForce(scene, s, kind), 100) << "the test should exercise pairs beyond edges";
+}
+
+// The 3D counterpart: a free flight that reaches every other sphere of 300 (149.5 pairs per sphere) is refused
+// above maxPairsPerGrain, by the search and by brute force, and found in full below it.
+TEST(SphereContacts, AStepWhoseFreeFlightReachesEverySphereIsRefusedAboveTheLimit) {
+  SphereScene scene = randomSpherePacking(300, 2, 0.0);
+  scene.spheres[5].vel = Vec3(0.0, 80.0, 0.0);
+  StepSettings s = sphereStep();
+  s.dt = 10.0;
+  SphereReach reach = sphereStepReach(scene, s);
+  std::vector<SphereContact> found;
+  SphereContactFinder finder;
+  try {
+    finder.find(scene, reach, TriangulationKind::Regular, found);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("per sphere"), std::string::npos) << what;
+    EXPECT_NE(what.find("sphere " + std::to_string(scene.spheres[5].id) + " (index 5)"), std::string::npos) << what;
+  }
+  EXPECT_THROW(findSphereContactsBruteForce(scene, reach, found), InputError);
+  s.contacts.maxPairsPerGrain = 150;
+  expectSameAsBruteForce(scene, s, TriangulationKind::Delaunay);
+  reach.maxPairsPerGrain = 150;
+  finder.find(scene, reach, TriangulationKind::Regular, found);
+  long pairs = 0;
+  for (const SphereContact& c : found) pairs += c.wall < 0 ? 1 : 0;
+  EXPECT_EQ(pairs, 300L * 299 / 2);
 }
 
 TEST(SphereContacts, CoplanarCentresAndTinyScenes) {
