@@ -53,7 +53,8 @@ void ConicKkt::prepare(SolveInfo& info) {
   loadRef_ = std::max(infNorm(pb.f), kLoadFloor);
   solves_ = 0;
   y_->setZero(n);
-  for (Eigen::VectorXd* v : {&rd_, &atz_, &hy_, &r1_, &e1_, &cy_, &rhs_, &dy_, &keepDy_, &bestY_}) v->setZero(n);
+  for (Eigen::VectorXd* v : {&rd_, &atz_, &hy_, &r1_, &e1_, &cy_, &rhs_, &dy_, &keepDy_, &bestY_, &leastSquaresY_})
+    v->setZero(n);
   for (Eigen::VectorXd* v : {&rp_, &r2_, &keepR2_, &shift_, &w_, &e2_, &w2dz_, &cz_, &ay_, &ady_, &keepAdy_})
     v->setZero(m);
 }
@@ -78,6 +79,19 @@ void ConicKkt::initialPoint(Eigen::VectorXd& s, Eigen::VectorXd& z) {
   pb.multiply(*y_, ay_);
   s = pb.g - ay_;
   z = -s;
+}
+
+// At rest: y = 0 and s = g, with the least-squares multipliers z = A y_ls - g. A contact touching at the
+// start keeps s = 0 there, where it is likely to end, instead of the least-squares compromise that opens
+// or closes every row at once.
+bool ConicKkt::restingPoint(Eigen::VectorXd& s, Eigen::VectorXd& z) {
+  const ConicProblem& pb = *pb_;
+  leastSquaresY_ = *y_;
+  pb.multiply(leastSquaresY_, ay_);
+  z = ay_ - pb.g;
+  s = pb.g;
+  y_->setZero();
+  return true;
 }
 
 // y = H^{-1} f (K = H with its static regularisation), refined against the unregularised H.

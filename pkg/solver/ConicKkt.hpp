@@ -34,6 +34,8 @@ class ConicKkt final : public KktSystem {
   void assemble(const CompositeCone& cones, const Eigen::VectorXd* s, const Eigen::VectorXd* z) override;
   bool factorize() override { return linear_->factor(K_.values()); }
   void initialPoint(Eigen::VectorXd& s, Eigen::VectorXd& z) override;
+  bool restingPoint(Eigen::VectorXd& s, Eigen::VectorXd& z) override;
+  void useLeastSquaresPoint() override { *y_ = leastSquaresY_; }
   double solveUnconstrained() override;
   ResidualNorms residuals(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                           double mu) override;
@@ -97,6 +99,7 @@ class ConicKkt final : public KktSystem {
   Eigen::VectorXd keepR2_;  ///< (m) its r2
   Eigen::VectorXd keepAdy_; ///< (m) its A dy
   Eigen::VectorXd bestY_;   ///< (n) unknowns of the best iterate
+  Eigen::VectorXd leastSquaresY_;  ///< (n) the unknowns of initialPoint(), while the resting point is tried
 };
 
 }  // namespace gcd

@@ -66,6 +66,7 @@ class InteriorPointSolver {
   SolveInfo run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::VectorXd& z, SolveInfo info);
   bool factor(KktSystem& kkt, const Eigen::VectorXd* s, const Eigen::VectorXd* z, SolveInfo& info);
   void moveIntoCones(Eigen::VectorXd& s, Eigen::VectorXd& z) const;
+  ResidualNorms initialResidual(KktSystem& kkt, const Eigen::VectorXd& s, const Eigen::VectorXd& z);
   void measure(KktSystem& kkt, const Eigen::VectorXd& s, const Eigen::VectorXd& z, double mu, int iteration,
                SolveInfo& info);
   SolverStatus termination(KktSystem& kkt, const Eigen::VectorXd& s, const Eigen::VectorXd& z, int iteration,

@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+
 namespace gcd {
 
 /// Iterative refinement of a direction: at most this many corrections, usually 0-2; it stops early when a
@@ -39,6 +41,7 @@ struct ResidualNorms {
   double primal = 0.0;
   double dual = 0.0;
   double complementarity = 0.0;
+  double largest() const { return std::max({primal, dual, complementarity}); }
 };
 
 class KktSystem {
@@ -60,6 +63,12 @@ class KktSystem {
   /// The initial point of the first factorisation: the system's own unknowns, and s, z before they are moved
   /// into the cones (the loop does that).
   virtual void initialPoint(Eigen::VectorXd& s, Eigen::VectorXd& z) = 0;
+  /// After initialPoint(), the second candidate start: the unknowns at rest (zero), s = g (the slack of
+  /// not moving: the gaps) and z the least-squares multipliers of initialPoint(), before the loop moves them
+  /// into the cones. False, nothing changed, where the system has none. useLeastSquaresPoint() returns the
+  /// unknowns to initialPoint()'s.
+  virtual bool restingPoint(Eigen::VectorXd& /*s*/, Eigen::VectorXd& /*z*/) { return false; }
+  virtual void useLeastSquaresPoint() {}
   /// No complementarity rows: the unconstrained minimiser from the first factorisation, refined. Returns its
   /// scaled residual.
   virtual double solveUnconstrained() = 0;

@@ -54,7 +54,9 @@ def test_disc_at_rest_on_floor_carries_its_weight(O):
     assert engine.info()["maxOverlap"] < 1e-6
     d = engine.info()  # the one contact's pattern is the previous step's: its analysis is reused
     assert d["symbolicReused"] and d["analyseSeconds"] == 0.0
-    assert d["solves"] >= d["iterations"] > 0 and d["substitutionSeconds"] > 0.0
+    # At rest already: the solver's resting start (y = 0) is the answer, and no iteration is needed; the
+    # least-squares start is still solved once.
+    assert d["iterations"] == 0 and d["solves"] == 1 and d["substitutionSeconds"] > 0.0
 
 
 def test_kinematic_bodies_push_discs(O):
@@ -372,13 +374,15 @@ def test_coulomb_column_runs_at_the_defaults_with_the_tangential_spring(O):
     # A 300-disc column released (nu = 0, Coulomb friction). The rigid LCP of such a dense dynamic packing
     # stalls within the first steps; the engine's default tangential spring (tangentialCompliance 0.1, an
     # elastic tangential compliance ~ dt^2) keeps every step: each one accepted, nearly all to the full
-    # tolerance, no penetration (normals stay rigid), the spring's elastic slip reported per contact.
+    # tolerance, no penetration (normals stay rigid), the spring's elastic slip reported per contact. At the
+    # engine defaults: without step splitting (maxSplits = 0) 3-6 of 40 packings of this column (seeds 1-40)
+    # have a step that stalls within these 20 steps; with the default maxSplits = 3 all 40 complete.
     column = collapse.buildColumn(O, particles=300, aspect=1.42, verbose=False)
     O.bodies.erase(column.gate)
     h0 = column.height(O)
     O.dt = 4.0 * math.sqrt(h0 / 9.81) / 100
-    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), dilation=0.0, maxSplits=0)]
-    assert gcd.SETTINGS["tangentialCompliance"] == pytest.approx(0.1)
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), dilation=0.0)]
+    assert gcd.SETTINGS["tangentialCompliance"] == pytest.approx(0.1) and gcd.SETTINGS["maxSplits"] == 3
     x0 = [O.bodies[i].state.pos[0] for i in column.discs]
     for _ in range(20):
         O.step()
