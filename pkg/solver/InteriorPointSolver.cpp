@@ -69,7 +69,7 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kStallStep = 1e-8;       // a step this short makes no progress
 constexpr double kDivergenceJump = 1e3;   // a residual this far above the best: directions out of precision
 constexpr double kInteriorFloor = 1e-8;   // the initial point's distance into the cones, at least
-constexpr double kCentredStart = 1e-3;    // a resting point less centred than this is not a start (run)
+constexpr double kCentredStart = 1e-3;    // a resting start's complementarity, at least, over its residual
 // Unknowns or multipliers beyond this (scaled: displacements in mean radii, forces in the force scale) are
 // checked for a certificate of unboundedness or infeasibility when a solve fails. (Where y = 0 is feasible,
 // as for any scene without overlaps and squeezing motions, g'z >= 0 for every z in K and no false
@@ -115,8 +115,7 @@ SolveInfo InteriorPointSolver::run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::Ve
   Progress progress;
   progress.best = progress.windowBest = kInfinity;
 
-  // Initial point (CVXOPT's coneqp): the least-squares point of the first factorisation, with W = I,
-  // moved into the cones.
+  // The first factorisation, with W = I: the initial point's (start).
   cones_.setIdentityScaling();
   if (!factor(kkt, nullptr, nullptr, info)) return finish(kkt, s, z, SolverStatus::NumericalError, progress, info);
   if (m == 0) {
@@ -126,27 +125,7 @@ SolveInfo InteriorPointSolver::run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::Ve
     return finish(kkt, s, z, info.residual <= settings_.tolerance ? SolverStatus::Solved : SolverStatus::Unbounded,
                   progress, info);
   }
-  kkt.initialPoint(s, z);
-  moveIntoCones(s, z);
-  // Of the least-squares point and the resting point (KktSystem::restingPoint), both moved into the cones,
-  // the loop starts from the one of lower residual, unless the resting point lies on the cones' boundary,
-  // its complementarity below kCentredStart of its residual: where every row touches at the start (g = 0,
-  // s at the interior floor) it has nothing to centre on, and the iterates run along the boundary (a single
-  // impact stalls at 2e-8; a mechanism in the static limit crawls, its free direction damped by the
-  // static regularisation of a matrix whose contact terms grow without bound). Measured on the settled
-  // deposits of gcd-bench: 26,000 discs 21 -> 18 iterations, 64,000 25 -> 19; the stored biaxial increment
-  // 17 -> 12, the stored column step 13 -> 11.
-  const double leastSquares = initialResidual(kkt, s, z).largest();
-  if (kkt.restingPoint(keepDs_, keepDz_)) {
-    moveIntoCones(keepDs_, keepDz_);
-    const ResidualNorms atRest = initialResidual(kkt, keepDs_, keepDz_);
-    if (atRest.largest() < leastSquares && atRest.complementarity >= kCentredStart * atRest.largest()) {
-      s = keepDs_;
-      z = keepDz_;
-    } else {
-      kkt.useLeastSquaresPoint();
-    }
-  }
+  start(kkt, s, z);
 
   for (int it = 0;; ++it) {
     const double mu = s.dot(z) / cones_.degree();
@@ -196,6 +175,30 @@ void InteriorPointSolver::moveIntoCones(Eigen::VectorXd& s, Eigen::VectorXd& z) 
   cones_.shiftByUnit(z, 0.5 * sz / std::max(sumS, 1e-300));
   cones_.floorInterior(s, kInteriorFloor);
   cones_.floorInterior(z, kInteriorFloor);
+}
+
+// The initial point, from the first factorisation. Of the least-squares point and the resting point
+// (KktSystem::restingPoint), both moved into the cones, the loop starts from the one of lower residual,
+// unless the resting point lies on the cones' boundary, its complementarity below kCentredStart of its
+// residual: where every row touches at the start (g = 0, s at the interior floor) it has nothing to centre
+// on, and the iterates run along the boundary (a single impact stalls at 2e-8; a mechanism in the static
+// limit crawls, its free direction damped by the static regularisation of a matrix whose contact terms grow
+// without bound). Measured on the settled deposits of gcd-bench: 26,000 discs 21 -> 18 iterations, 64,000
+// 25 -> 19; the stored biaxial increment 17 -> 12, the stored column step 13 -> 11 (part of it accuracy:
+// docs/formulation.md, "Initial point").
+void InteriorPointSolver::start(KktSystem& kkt, Eigen::VectorXd& s, Eigen::VectorXd& z) {
+  kkt.initialPoint(s, z);
+  moveIntoCones(s, z);
+  const double leastSquares = initialResidual(kkt, s, z).largest();
+  if (!kkt.restingPoint(keepDs_, keepDz_)) return;
+  moveIntoCones(keepDs_, keepDz_);
+  const ResidualNorms atRest = initialResidual(kkt, keepDs_, keepDz_);
+  if (atRest.largest() < leastSquares && atRest.complementarity >= kCentredStart * atRest.largest()) {
+    s = keepDs_;
+    z = keepDz_;
+  } else {
+    kkt.useLeastSquaresPoint();
+  }
 }
 
 // The scaled residuals of a candidate initial point.

@@ -65,6 +65,7 @@ class InteriorPointSolver {
 
   SolveInfo run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::VectorXd& z, SolveInfo info);
   bool factor(KktSystem& kkt, const Eigen::VectorXd* s, const Eigen::VectorXd* z, SolveInfo& info);
+  void start(KktSystem& kkt, Eigen::VectorXd& s, Eigen::VectorXd& z);
   void moveIntoCones(Eigen::VectorXd& s, Eigen::VectorXd& z) const;
   ResidualNorms initialResidual(KktSystem& kkt, const Eigen::VectorXd& s, const Eigen::VectorXd& z);
   void measure(KktSystem& kkt, const Eigen::VectorXd& s, const Eigen::VectorXd& z, double mu, int iteration,
