@@ -453,7 +453,12 @@ class Multifrontal final : public LinearSolver {
     }
   }
 
+  // A non-finite entry of K fails the factorisation here, once. With finite entries a non-finite factor
+  // entry (an overflow) cannot go unnoticed: every entry of row i of L (and of column i of U) enters pivot i,
+  // which the pivot tests reject when it is not finite; the Cholesky's diagonal only decreases, so no pivot
+  // becomes +inf.
   bool numeric(const double* values) {
+    if (!Eigen::Map<const Eigen::VectorXd>(values, pattern_->nnz()).allFinite()) return false;
     const SerialBlas serial;
     if (!parallel_) return factorNodes(phaseNodes_[0], values, front_[0].data());
     bool otherOk = true;
@@ -485,14 +490,7 @@ class Multifrontal final : public LinearSolver {
           for (int ii = symmetric_ ? jj : 0; ii < mC; ++ii) col[rel[ii]] += u[ii + static_cast<long>(jj) * mC];
         }
       }
-      // A non-finite entry (an overflow, or one in K) fails the factorisation: checked here, in cache, on the
-      // factor's columns and rows; the update matrix is checked with its parent's front.
-      if (symmetric_) {
-        if (!partialCholesky(f, nr, nc) || !F.leftCols(nc).allFinite()) return false;
-      } else if (!partialFactor(f, nr, nc) || !F.leftCols(nc).allFinite() ||
-                 !F.topRightCorner(nc, m).allFinite()) {
-        return false;
-      }
+      if (!(symmetric_ ? partialCholesky(f, nr, nc) : partialFactor(f, nr, nc))) return false;
       if (m > 0) {
         double* u = &updates_[updateAt_[J]];
         const double* f22 = f + nc + static_cast<long>(nc) * nr;

@@ -6,6 +6,8 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <dirent.h>
 
 #include <random>
@@ -129,6 +131,35 @@ TEST(LinearSolver, MultifrontalCholeskyMatchesCholmod) {
   auto solver = makeMultifrontalCholeskySolver();
   solver->analyse(pattern);
   EXPECT_FALSE(solver->factor(indefinite.data()));
+}
+
+// A non-finite K fails the multifrontal Cholesky, and so does one whose factor overflows: a tiny first pivot
+// under a huge coupling makes L's entry 1e300 and the second pivot 1 - 1e600 = -inf (the pivot test catches
+// every non-finite factor entry there, since each enters a later pivot).
+TEST(LinearSolver, MultifrontalCholeskyFailsOnNonFiniteEntriesAndOverflow) {
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(4, 4);
+  a << 4, 1, 0, 0,
+       1, 4, 1, 0,
+       0, 1, 4, 1,
+       0, 0, 1, 4;
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    Eigen::MatrixXd b = a;
+    b(1, 2) = b(2, 1) = bad;
+    const Sparse s = fromDense(b, true);
+    auto solver = makeMultifrontalCholeskySolver();
+    solver->analyse(s.pattern);
+    EXPECT_FALSE(solver->factor(s.values.data())) << bad;
+  }
+  Eigen::MatrixXd c = Eigen::MatrixXd::Identity(2, 2);
+  c(0, 0) = 1e-200;
+  c(0, 1) = c(1, 0) = 1e200;
+  const Sparse s = fromDense(c, true);
+  auto solver = makeMultifrontalCholeskySolver();
+  solver->analyse(s.pattern);
+  EXPECT_FALSE(solver->factor(s.values.data()));
+  const Sparse fine = fromDense(a, true);
+  solver->analyse(fine.pattern);
+  EXPECT_TRUE(solver->factor(fine.values.data()));
 }
 
 // Threads of this process (Linux: the entries of /proc/self/task).
