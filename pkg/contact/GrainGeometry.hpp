@@ -42,10 +42,10 @@ template <class Grain, class Vec>
   std::ostringstream os;
   os.precision(3);
   os << "the time step is too long for this scene: more than " << maxPairsPerGrain << " potential contacts per "
-     << kind << " (contacts.maxPairsPerGrain = " << maxPairsPerGrain << ", allowed range [1, inf)) lie within the "
-     << kind << "s' free flight over one step, " << pairLimit(static_cast<int>(grains.size()), maxPairsPerGrain)
-     << " for " << grains.size() << " " << kind << "s; the longest, of " << kind << " " << grains[fastest].id
-     << " (index " << fastest << "), is " << reach[fastest].norm() / rMean
+     << kind << " (" << pairLimit(static_cast<int>(grains.size()), maxPairsPerGrain) << " for these "
+     << grains.size() << " " << kind << "s; contacts.maxPairsPerGrain = " << maxPairsPerGrain
+     << ", allowed range [1, inf)) lie within the " << kind << "s' free flight over one step; the longest, of "
+     << kind << " " << grains[fastest].id << " (index " << fastest << "), is " << reach[fastest].norm() / rMean
      << " mean radii. Shorten the time step (dt), or raise maxPairsPerGrain";
   throw InputError(os.str());
 }
