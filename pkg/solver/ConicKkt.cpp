@@ -65,7 +65,14 @@ void ConicKkt::assemble(const CompositeCone& cones, const Eigen::VectorXd*, cons
   for (int b = 0; b < pb.blocks(); ++b)
     cones.addReduced(b, &pb.values[pb.valueStart[b]], pb.rowStart[b + 1] - pb.rowStart[b],
                      pb.dofStart[b + 1] - pb.dofStart[b], K_.values(), K_.blockMap(b));
-  K_.regularizeDiagonal(settings_.regularization);
+  // Relative to each diagonal entry: near the solution K's diagonal spans up to eighteen orders of magnitude
+  // (inertia against contact terms up to 1 / rho), and a shift relative to the mean diagonal is then larger
+  // than the inertia of every unknown not held by a closing contact, which refinement must then undo. Per
+  // entry, the stored and bench steps take the same iterations at 1e-6 with up to 9 % fewer solves, and
+  // reach 1e-8 / 1e-9 where the mean-relative shift stalled above them (4,000 and 10,000 discs at 1e-8, 1,500
+  // and 10,000 discs and the biaxial increment at 1e-9). The force form keeps the mean (its Coulomb steps
+  // move both ways with it).
+  K_.regularizeDiagonalPerEntry(settings_.regularization);
 }
 
 // The least-squares point of CVXOPT's coneqp: with W = I the first factorisation is of H + A'A, and

@@ -106,6 +106,14 @@ void ReducedMatrix::setHessian(const Eigen::VectorXd& diagonal, const SparseUppe
     }
 }
 
+void ReducedMatrix::regularizeDiagonalPerEntry(double relative) {
+  if (relative <= 0) return;
+  for (int i = 0; i < pattern_.n; ++i) {
+    double& d = values_[diagPos_[i]];
+    d += relative * std::max(d, 1.0);
+  }
+}
+
 void ReducedMatrix::regularizeDiagonal(double relative) {
   const int n = pattern_.n;
   if (relative <= 0 || n == 0) return;

@@ -37,8 +37,11 @@ class ReducedMatrix {
   /// Positions of block b's entries: nd (nd + 1) / 2 local pairs i <= j row-major (upper), or nd x nd
   /// row-major (full).
   const int* blockMap(int b) const { return &blockMap_[blockMapStart_[b]]; }
-  /// Adds delta = relative * max(mean diagonal, 1) to the diagonal (static regularisation of K).
+  /// Adds delta = relative * max(mean diagonal, 1) to the diagonal (static regularisation of K: the force
+  /// form's).
   void regularizeDiagonal(double relative);
+  /// Adds relative * max(K_ii, 1) to each diagonal entry K_ii (the conic programs' static regularisation).
+  void regularizeDiagonalPerEntry(double relative);
 
  private:
   int position(int r, int c) const;

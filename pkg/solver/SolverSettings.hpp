@@ -48,9 +48,9 @@ struct SolverSettings {
   /// Fraction of the step to the boundary of the positive orthant / cone (the paper's theta ~ 0.9 in
   /// eq. 51; 0.99 is the usual choice with Mehrotra's corrector). Range (0, 1).
   double stepFraction = 0.99;
-  /// Static regularisation added to the diagonal of the reduced Newton matrix K, relative to the mean of
-  /// its diagonal. It changes the Newton direction, never the problem solved. In the static limit it keeps
-  /// K non-singular for rattlers and for rotations that carry no load. Range [0, 1e-2].
+  /// Static regularisation added to the diagonal of the reduced Newton matrix K: for the conic programs
+  /// relative to each diagonal entry (regularization * max(K_ii, 1)), for the force form's LCP relative to
+  /// the mean of its diagonal. It changes the Newton direction, never the problem solved. Range [0, 1e-2].
   double regularization = 1e-10;
   /// Dual regularisation rho of the factorised system (scaled units): D = lambda/s is replaced by
   /// 1/(s/lambda + rho) <= 1/rho in K, which bounds K's condition number near the solution. Iterative
