@@ -139,32 +139,38 @@ class Multifrontal final : public LinearSolver {
     const SerialBlas serial;
     for (int k = 0; k < n_; ++k) t_[k] = b[perm_[k]];
     if (!parallel_) {
-      for (int J : phaseNodes_[0]) forward(J, work_[0].data(), nullptr);
-      for (auto J = phaseNodes_[0].rbegin(); J != phaseNodes_[0].rend(); ++J) backward(*J, work_[0].data());
+      forwardPhase(0, 0, false);
+      backwardPhase(0, 0);
     } else {
       // Forward: the two subtrees side by side, their contributions to the top's rows kept apart and added
       // after; then the top. Back: the top, then the two subtrees side by side (they only read the top).
-      std::thread other([this] {
-        for (int J : phaseNodes_[1]) forward(J, work_[1].data(), topSum_[1].data());
-      });
-      for (int J : phaseNodes_[0]) forward(J, work_[0].data(), topSum_[0].data());
+      std::thread other([this] { forwardPhase(1, 1, true); });
+      forwardPhase(0, 0, true);
       other.join();
       for (int r : topRows_) {
         t_[r] -= topSum_[0][r] + topSum_[1][r];
         topSum_[0][r] = topSum_[1][r] = 0.0;
       }
-      for (int J : phaseNodes_[2]) forward(J, work_[0].data(), nullptr);
-      for (auto J = phaseNodes_[2].rbegin(); J != phaseNodes_[2].rend(); ++J) backward(*J, work_[0].data());
-      std::thread back([this] {
-        for (auto J = phaseNodes_[1].rbegin(); J != phaseNodes_[1].rend(); ++J) backward(*J, work_[1].data());
-      });
-      for (auto J = phaseNodes_[0].rbegin(); J != phaseNodes_[0].rend(); ++J) backward(*J, work_[0].data());
+      forwardPhase(2, 0, false);
+      backwardPhase(2, 0);
+      std::thread back([this] { backwardPhase(1, 1); });
+      backwardPhase(0, 0);
       back.join();
     }
     for (int k = 0; k < n_; ++k) x[perm_[k]] = t_[k];  // b is read already: x may alias it
   }
 
  private:
+  // The forward / back substitution over the supernodes of `phase` (in postorder / its reverse) with thread
+  // `buffer`'s workspace; `top`: the top's rows kept apart in that thread's topSum_ (a subtree's thread).
+  void forwardPhase(int phase, int buffer, bool top) {
+    for (int J : phaseNodes_[phase]) forward(J, work_[buffer].data(), top ? topSum_[buffer].data() : nullptr);
+  }
+  void backwardPhase(int phase, int buffer) {
+    const std::vector<int>& nodes = phaseNodes_[phase];
+    for (auto J = nodes.rbegin(); J != nodes.rend(); ++J) backward(*J, work_[buffer].data());
+  }
+
   // Forward substitution with supernode J's columns (unit diagonal for the LU); its rows below receive
   // L21 x_J, into topSum instead of t_ for the top's rows when topSum is given (a subtree's thread).
   void forward(int J, double* work, double* topSum) {

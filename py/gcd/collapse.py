@@ -125,9 +125,10 @@ def connectedDeposit(d, rMean, tolerance=0.1):
     gap = numpy.sqrt(dx * dx + dy * dy) - d[i, 2] - d[j, 2]
     near = gap < tolerance * rMean
     i, j = i[near], j[near]
-    order = numpy.argsort(numpy.concatenate([i, j]), kind="stable")
+    heads = numpy.concatenate([i, j])  # each pair both ways: adjacency lists by head
+    order = numpy.argsort(heads, kind="stable")
     ends = numpy.concatenate([j, i])[order]
-    start = numpy.searchsorted(numpy.concatenate([i, j])[order], numpy.arange(n + 1))
+    start = numpy.searchsorted(heads[order], numpy.arange(n + 1))
     seen = numpy.zeros(n, bool)
     frontier = list(numpy.nonzero(d[:, 0] - d[:, 2] < tolerance * rMean)[0])
     seen[frontier] = True
