@@ -11,6 +11,8 @@
 //   --ordering auto|amd|metis|nesdis: the fill-reducing ordering (CHOLMOD's, the supernodal LU's)
 //   --cholesky auto|multifrontal|cholmod: the conic programs' Cholesky
 //   --lu supernodal|klu|umfpack: the force form's LU (non-associated steps)
+//   --reuse-ordering: with --steps K, a later step whose pattern changed is analysed on the earlier step's
+//                fill-reducing ordering (SolverSettings::reuseOrdering; by default a new ordering)
 //   --threads N: threads of gcd's own factorisations (SolverSettings::threads; 0, the default, follows
 //                OpenMP's thread count; the JSON prints the threads taken)
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
@@ -49,6 +51,7 @@ struct Options {
   gcd::ForceFormLu lu = gcd::ForceFormLu::Supernodal;
   gcd::ConicCholesky cholesky = gcd::ConicCholesky::Auto;
   int threads = 0;  // SolverSettings::threads: 0 follows OpenMP's thread count
+  bool reuseOrdering = false;
   gcd::TriangulationKind triangulation = gcd::TriangulationKind::Regular;
   int steps = 1;
   unsigned long seed = 7;
@@ -105,6 +108,8 @@ Options parse(int argc, char** argv) {
       }
     } else if (arg == "--ordering") {
       choose("--ordering", gcd::bench::kOrderings, o.ordering);
+    } else if (arg == "--reuse-ordering") {
+      o.reuseOrdering = true;
     } else if (arg == "--threads") {
       o.threads = std::atoi(value().c_str());
       if (o.threads < 0 || o.threads > 64) {
@@ -125,7 +130,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--threads N]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--reuse-ordering] [--threads N]\n");
       std::exit(2);
     }
   }
@@ -185,7 +190,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"rolling_resistance\": %g, "
       "\"flow_rule_residual\": %.3e, \"linear_solves\": %d, \"substitution_seconds\": %.6f, "
       "\"iterations\": %d, \"peak_rss_mb\": %.1f, \"kkt_equilibrium\": %s, \"kkt_cone\": %s, "
-      "\"kkt_penetration\": %s, \"kkt_complementarity\": %s, \"substeps\": %d, \"added_contacts\": %d}\n",
+      "\"kkt_penetration\": %s, \"kkt_complementarity\": %s, \"substeps\": %d, \"added_contacts\": %d, \"ordering_kept\": %s}\n",
       n, opt.dimension, r.activeContacts, r.potentialContacts, r.solve.iterations, r.stepSeconds,
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
@@ -196,7 +201,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
       r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), jsonNumber(kkt.equilibrium).c_str(),
       jsonNumber(kkt.cone).c_str(), jsonNumber(kkt.penetration).c_str(), jsonNumber(kkt.complementarity).c_str(),
-      r.substeps, r.addedContacts);
+      r.substeps, r.addedContacts, r.solve.orderingKept ? "true" : "false");
   std::fflush(stdout);
 }
 
@@ -214,6 +219,7 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   settings.solver.forceFormLu = opt.lu;
   settings.solver.conicCholesky = opt.cholesky;
   settings.solver.threads = opt.threads;
+  settings.solver.reuseOrdering = opt.reuseOrdering;
   return settings;
 }
 

@@ -104,6 +104,7 @@ const std::vector<Attribute>& table() {
       plain<int>("centralityCorrectors",
                  [](EngineSettings& e) -> int& { return e.step.solver.centralityCorrectors; }),
       plain<int>("threads", [](EngineSettings& e) -> int& { return e.step.solver.threads; }),
+      plain<bool>("reuseOrdering", [](EngineSettings& e) -> bool& { return e.step.solver.reuseOrdering; }),
       plain<std::string>("exportProblem", [](EngineSettings& e) -> std::string& { return e.exportProblem; }),
   };
   return attributes;

@@ -482,6 +482,7 @@ void common(const Result& r, bp::dict& d) {
   d["substitutionSeconds"] = s.substitutionSeconds;
   d["analyseSeconds"] = s.analyseSeconds;
   d["symbolicReused"] = s.symbolicReused;
+  d["orderingKept"] = s.orderingKept;
   d["factorNnz"] = s.factorNnz;
   d["potentialContacts"] = r.potentialContacts;
   d["activeContacts"] = r.activeContacts;

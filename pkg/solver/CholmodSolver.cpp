@@ -36,7 +36,7 @@ class SerialOpenMp {
 
 class CholmodSolver final : public LinearSolver {
  public:
-  explicit CholmodSolver(Ordering ordering) : ordering_(ordering) {
+  CholmodSolver(Ordering ordering, bool reuseOrdering) : ordering_(ordering), reuseOrdering_(reuseOrdering) {
     cholmod_start(&common_);
     // Measured on stored steps of settled packings (bench/, one 2-core machine, CHOLMOD's OpenMP team kept
     // out, below), per solve: the supernodal factorisation is as fast as the simplicial one at 1,500 discs
@@ -61,10 +61,10 @@ class CholmodSolver final : public LinearSolver {
   void analyse(const SparsePattern& p) override {
     freeWorkspace();
     n_ = p.n;
-    // The fill-reducing ordering of the pattern as given (cholmod_settings::chooseOrdering).
-    cholmod_settings::chooseOrdering(common_, ordering_, p.n);
+    // The fill-reducing ordering of the pattern as given (cholmod_settings::chooseOrdering), or the last
+    // pattern's (cholmod_settings::OrderingMemory).
     wrap(p.n, p.colPtr.data(), p.rowIdx.data(), p.nnz(), 1);
-    cholmod_factor* ordered = cholmod_analyze(&matrix_, &common_);
+    cholmod_factor* ordered = orderings_.analyse(matrix_, common_, ordering_, reuseOrdering_);
     if (ordered == nullptr) throw std::runtime_error("CHOLMOD analyse failed");
     perm_.assign(static_cast<const int*>(ordered->Perm), static_cast<const int*>(ordered->Perm) + n_);
     const bool supernodal = ordered->is_super != 0;
@@ -109,6 +109,8 @@ class CholmodSolver final : public LinearSolver {
     const auto* out = static_cast<const double*>(solution_->x);
     for (int k = 0; k < n_; ++k) x[perm_[k]] = out[k];  // b is read already: x may alias it
   }
+
+  bool orderingKept() const override { return orderings_.lastKept(); }
 
   long factorNnz() const override {
     if (factor_ == nullptr) return 0;
@@ -186,6 +188,8 @@ class CholmodSolver final : public LinearSolver {
   }
 
   Ordering ordering_;
+  bool reuseOrdering_;
+  cholmod_settings::OrderingMemory orderings_;
   cholmod_common common_{};
   cholmod_sparse matrix_{};
   cholmod_factor* factor_ = nullptr;
@@ -203,6 +207,8 @@ class CholmodSolver final : public LinearSolver {
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> makeCholmodSolver(Ordering ordering) { return std::make_unique<CholmodSolver>(ordering); }
+std::unique_ptr<LinearSolver> makeCholmodSolver(Ordering ordering, bool reuseOrdering) {
+  return std::make_unique<CholmodSolver>(ordering, reuseOrdering);
+}
 
 }  // namespace gcd

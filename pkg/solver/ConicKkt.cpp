@@ -20,8 +20,9 @@ std::unique_ptr<LinearSolver> makeConicCholesky(const SolverSettings& settings, 
   if (settings.dense) return makeDenseSolver();
   const bool cholmod = settings.conicCholesky == ConicCholesky::Cholmod ||
                        (settings.conicCholesky == ConicCholesky::Auto && cones);
-  return cholmod ? makeCholmodSolver(settings.ordering)
-                 : makeMultifrontalCholeskySolver(settings.ordering, factorisationThreads(settings.threads));
+  return cholmod ? makeCholmodSolver(settings.ordering, settings.reuseOrdering)
+                 : makeMultifrontalCholeskySolver(settings.ordering, factorisationThreads(settings.threads),
+                                                  settings.reuseOrdering);
 }
 
 bool hasSecondOrderCones(const ConicProblem& problem) {

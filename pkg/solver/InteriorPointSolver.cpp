@@ -46,6 +46,7 @@ void SolveInfo::accumulate(const SolveInfo& later) {
   rows = later.rows;
   unknowns = later.unknowns;
   symbolicReused = later.symbolicReused;
+  orderingKept = later.orderingKept;
   if (later.status != SolverStatus::Solved && later.status != SolverStatus::AlmostSolved) {
     status = later.status;
     residual = later.residual;

@@ -19,7 +19,7 @@ std::unique_ptr<LinearSolver> makeForceFormLu(const SolverSettings& settings) {
     case ForceFormLu::Umfpack: return makeUmfpackSolver(true);
     case ForceFormLu::Supernodal: break;
   }
-  return makeSupernodalLuSolver(settings.ordering, factorisationThreads(settings.threads));
+  return makeSupernodalLuSolver(settings.ordering, factorisationThreads(settings.threads), settings.reuseOrdering);
 }
 
 }  // namespace

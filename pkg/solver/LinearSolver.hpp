@@ -31,6 +31,8 @@ class LinearSolver {
   void solve(const double* b, double* x);
   /// Nonzeros of the factor L (after factor()).
   virtual long factorNnz() const = 0;
+  /// The last analyse() took the ordering kept from the one before (reuseOrdering below).
+  virtual bool orderingKept() const { return false; }
   /// Seconds spent in solve() since this solver was made.
   double substitutionSeconds() const { return substitutionSeconds_; }
 
@@ -42,8 +44,10 @@ class LinearSolver {
   double substitutionSeconds_ = 0.0;
 };
 
-/// Supernodal/simplicial sparse Cholesky from SuiteSparse CHOLMOD, with the given ordering.
-std::unique_ptr<LinearSolver> makeCholmodSolver(Ordering ordering = Ordering::Auto);
+/// Supernodal/simplicial sparse Cholesky from SuiteSparse CHOLMOD, with the given ordering. reuseOrdering (here
+/// and below): a new pattern of the same size is analysed on the last one's ordering while its fill stays
+/// within 5 % of a fresh ordering's (SolverSettings::reuseOrdering; off by default).
+std::unique_ptr<LinearSolver> makeCholmodSolver(Ordering ordering = Ordering::Auto, bool reuseOrdering = false);
 /// Sparse LU from SuiteSparse UMFPACK (symmetric strategy; AMD ordering, or METIS when `metis`): multifrontal
 /// (BLAS), for comparison with the supernodal LU.
 std::unique_ptr<LinearSolver> makeUmfpackSolver(bool metis = false);
@@ -53,11 +57,13 @@ std::unique_ptr<LinearSolver> makeKluSolver();
 /// Multifrontal supernodal LU without pivoting on CHOLMOD's supernodal analysis of the (symmetric) pattern,
 /// the given ordering; a factorisation with a pivot below its floor is redone by KLU, as are the later ones
 /// of the same pattern. For unsymmetric matrices with a symmetric pattern and a strong diagonal.
-std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering = Ordering::Auto, int threads = 1);
+std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering = Ordering::Auto, int threads = 1,
+                                                    bool reuseOrdering = false);
 /// Multifrontal supernodal Cholesky L L' on CHOLMOD's supernodal analysis (the same code as the LU, on the
 /// upper triangle of a symmetric positive definite matrix). Both take up to two threads (`threads` = 2): the
 /// two halves of the elimination tree below its top separators side by side, factorisation and solves.
-std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering = Ordering::Auto, int threads = 1);
+std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering = Ordering::Auto, int threads = 1,
+                                                            bool reuseOrdering = false);
 /// Dense Cholesky (Eigen LLT): the reference path for tests.
 std::unique_ptr<LinearSolver> makeDenseSolver();
 

@@ -84,8 +84,8 @@ class Multifrontal final : public LinearSolver {
  public:
   /// symmetric: the Cholesky factorisation L L' of a symmetric positive definite matrix given by its upper
   /// triangle; else the unpivoted LU of a matrix given whole, whose pattern is symmetric.
-  Multifrontal(Ordering ordering, bool symmetric, int threads)
-      : ordering_(ordering), symmetric_(symmetric), threads_(threads) {
+  Multifrontal(Ordering ordering, bool symmetric, int threads, bool reuseOrdering)
+      : ordering_(ordering), symmetric_(symmetric), threads_(threads), reuseOrdering_(reuseOrdering) {
     cholmod_start(&common_);
   }
   ~Multifrontal() override { cholmod_finish(&common_); }
@@ -124,6 +124,8 @@ class Multifrontal final : public LinearSolver {
     useFallback_ = true;
     return fallback_->factor(values);
   }
+
+  bool orderingKept() const override { return orderings_.lastKept(); }
 
   long factorNnz() const override {
     if (useFallback_) return fallback_->factorNnz();
@@ -238,8 +240,7 @@ class Multifrontal final : public LinearSolver {
     a.packed = 1;
     common_.supernodal = CHOLMOD_SUPERNODAL;
     cholmod_settings::amalgamate(common_);  // CholmodSolver's
-    cholmod_settings::chooseOrdering(common_, ordering_, n_);
-    cholmod_factor* f = cholmod_analyze(&a, &common_);
+    cholmod_factor* f = orderings_.analyse(a, common_, ordering_, reuseOrdering_);
     if (f == nullptr || !f->is_super) throw std::runtime_error("CHOLMOD supernodal analysis failed");
     const int ns = static_cast<int>(f->nsuper);
     const auto* perm = static_cast<const int*>(f->Perm);
@@ -580,6 +581,8 @@ class Multifrontal final : public LinearSolver {
   Ordering ordering_;
   bool symmetric_;
   int threads_;
+  bool reuseOrdering_;
+  cholmod_settings::OrderingMemory orderings_;
   bool parallel_ = false;                   // two threads (partition)
   std::vector<int> phase_;                  // per supernode: 0, 1 (a thread's subtrees) or 2 (the top)
   std::vector<int> phaseNodes_[3];          // the supernodes of each phase, in postorder
@@ -609,12 +612,12 @@ class Multifrontal final : public LinearSolver {
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering, int threads) {
-  return std::make_unique<Multifrontal>(ordering, false, threads);
+std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering, int threads, bool reuseOrdering) {
+  return std::make_unique<Multifrontal>(ordering, false, threads, reuseOrdering);
 }
 
-std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering, int threads) {
-  return std::make_unique<Multifrontal>(ordering, true, threads);
+std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering, int threads, bool reuseOrdering) {
+  return std::make_unique<Multifrontal>(ordering, true, threads, reuseOrdering);
 }
 
 }  // namespace gcd

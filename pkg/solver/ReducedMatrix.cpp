@@ -83,6 +83,7 @@ void ReducedMatrix::prepareAndAnalyse(int n, const std::vector<int>& dofStart, c
     return;
   }
   solver.analyse(pattern_);
+  info.orderingKept = solver.orderingKept();
   info.analyseSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

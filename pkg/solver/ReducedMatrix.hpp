@@ -24,7 +24,7 @@ class ReducedMatrix {
   bool prepare(int n, const std::vector<int>& dofStart, const std::vector<int>& dofs, const SparseUpper& hUpper,
                bool full);
   /// prepare(), and the symbolic analysis of `solver` when the pattern changed: its time in
-  /// info.analyseSeconds, or info.symbolicReused.
+  /// info.analyseSeconds (and info.orderingKept), or info.symbolicReused.
   void prepareAndAnalyse(int n, const std::vector<int>& dofStart, const std::vector<int>& dofs,
                          const SparseUpper& hUpper, bool full, LinearSolver& solver, SolveInfo& info);
 

@@ -46,7 +46,8 @@ bool operator==(const SolverSettings& a, const SolverSettings& b) {
          a.stepFraction == b.stepFraction && a.regularization == b.regularization &&
          a.dualRegularization == b.dualRegularization && a.predictorCorrector == b.predictorCorrector &&
          a.centralityCorrectors == b.centralityCorrectors && a.divergenceBound == b.divergenceBound &&
-         a.dense == b.dense && a.ordering == b.ordering && a.conicCholesky == b.conicCholesky &&
+         a.dense == b.dense && a.ordering == b.ordering &&
+         a.reuseOrdering == b.reuseOrdering && a.conicCholesky == b.conicCholesky &&
          a.forceFormLu == b.forceFormLu && a.threads == b.threads;
 }
 

@@ -70,6 +70,13 @@ struct SolverSettings {
   bool dense = false;
   /// Ordering of the sparse factorisations.
   Ordering ordering = Ordering::Auto;
+  /// When the pattern of K changes (a contact enters or leaves the program between steps) with the same
+  /// unknowns, analyse it on the last pattern's fill-reducing ordering instead of computing a new one, while
+  /// the factor's fill per entry of K stays within 5 % of the fresh ordering's (then a fresh one): about the
+  /// same factor, another rounding, and the ordering part of the solver's state - a run continued from a
+  /// checkpoint (a new solver) then agrees with the uninterrupted one only to rounding. Off by default for
+  /// that reason. Not stored with a problem (a replay analyses once).
+  bool reuseOrdering = false;
   /// The conic programs' Cholesky and the force form's LU. Not stored with a problem
   /// (docs/problem-format.md): a replay uses the defaults.
   ConicCholesky conicCholesky = ConicCholesky::Auto;

@@ -46,6 +46,7 @@ struct SolveInfo {
   int rows = 0;                         ///< constraint rows
   int unknowns = 0;                     ///< free DOFs
   bool symbolicReused = false;          ///< the ordering of the previous solve was reused
+  bool orderingKept = false;            ///< a new pattern analysed on the previous one's ordering (reuseOrdering)
 
   /// Adds a later solve of the same step (a substep, or a re-solve with added contacts): iterations,
   /// factorisations, solves and times are summed; the per-iteration records (residualHistory,

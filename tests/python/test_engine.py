@@ -241,6 +241,36 @@ def test_column_of_200_discs_runs_without_penetration(O):
     assert sum(O.bodies[i].state.mass for i in col.discs) == mass
 
 
+def test_reuse_ordering_analyses_a_changed_pattern_on_the_last_ordering(O):
+    """reuseOrdering=True: a step whose contact pattern changed is analysed on the previous ordering (the
+    default orders afresh); the run is the same computation with another rounding, so the two columns agree
+    to rounding after 12 steps of collapse."""
+    runs = []
+    for reuse in (False, True):
+        O.reset()
+        col = collapse.buildColumn(O, particles=200, verbose=False)
+        h0 = col.height(O)
+        O.bodies.erase(col.gate)
+        engine = gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), reuseOrdering=reuse)
+        O.engines = [engine]
+        O.dt = 0.04 * math.sqrt(h0 / 9.81)
+        kept = changed = 0
+        for k in range(12):
+            O.step()
+            d = engine.info()
+            assert d["status"] == "solved", "step %d" % k
+            changed += not d["symbolicReused"]
+            kept += d["orderingKept"]
+        runs.append((kept, changed, [tuple(O.bodies[i].state.pos) for i in col.discs]))
+        r = min(O.bodies[i].shape.radius for i in col.discs)
+    (fresh_kept, fresh_changed, fresh_pos), (kept, changed, pos) = runs
+    assert fresh_kept == 0 and fresh_changed >= 5
+    assert kept >= 4 and changed == fresh_changed
+    gap = max(max(abs(a[0] - b[0]), abs(a[1] - b[1])) for a, b in zip(fresh_pos, pos))
+    print("reuseOrdering: %d of %d analyses kept, positions agree to %.2e min radii" % (kept, changed, gap / r))
+    assert gap < 1e-9 * r  # measured 2e-13: rounding only
+
+
 SAVE_SCRIPT = textwrap.dedent("""
     import json, sys
     sys.path.insert(0, %(here)r)

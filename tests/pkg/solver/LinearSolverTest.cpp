@@ -6,7 +6,9 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
+#include <numeric>
 
 #include <dirent.h>
 
@@ -290,6 +292,90 @@ TEST(LinearSolver, SupernodalLuWithTwoThreadsMatchesOne) {
     for (int e = whole.colPtr[j]; e < whole.colPtr[j + 1]; ++e) r[whole.rowIdx[e]] += values[e] * x2[j];
   EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-12 * b.lpNorm<Eigen::Infinity>());
   EXPECT_LT((x2 - x1).lpNorm<Eigen::Infinity>(), 1e-12 * x1.lpNorm<Eigen::Infinity>());
+}
+
+// The graph of a 2D packing's reduced matrix: 3 unknowns per node of a side x side grid, each node coupled to
+// its 8 neighbours and to the nodes of `extra` (pairs of nodes: contacts that entered the program), the nodes
+// numbered through `label` (node k of the grid is node label[k] of the matrix); values from seed 21,
+// diagonally dominant (symmetric: positive definite).
+Sparse packingMatrix(int side, const std::vector<std::pair<int, int>>& extra, const std::vector<int>& label,
+                     bool symmetric) {
+  const int dofs = 3, n = side * side * dofs;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  const auto couple = [&](int p, int q) {
+    for (int i = 0; i < dofs; ++i)
+      for (int j = 0; j < dofs; ++j) {
+        const int r = label[p] * dofs + i, c = label[q] * dofs + j;
+        a(r, c) = u(rng);
+        a(c, r) = symmetric ? a(r, c) : u(rng);
+      }
+  };
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x)
+      for (int dy = 0; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if ((dy > 0 || dx > 0) && x + dx >= 0 && x + dx < side && y + dy < side)
+            couple(y * side + x, (y + dy) * side + x + dx);
+  for (const auto& [p, q] : extra) couple(p, q);
+  for (int i = 0; i < n; ++i) a(i, i) = 0.5 + a.row(i).cwiseAbs().sum();
+  return fromDense(a, symmetric);
+}
+
+// SolverSettings::reuseOrdering: a pattern that gained a few couplings is analysed on the ordering kept from
+// the one before, and solved exactly, with about the fill of a fresh ordering; the same couplings numbered
+// anew (the kept ordering now a bad one: its fill beyond kKeptOrderingFill) are ordered afresh, as are
+// patterns of a solver that keeps nothing - both exactly as a new solver orders them.
+TEST(LinearSolver, KeptOrderingServesTheNextPatternUntilItsFillGrows) {
+  const int side = 30, nodes = side * side;
+  std::vector<int> identity(nodes), shuffled(nodes);
+  std::iota(identity.begin(), identity.end(), 0);
+  shuffled = identity;
+  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(5));
+  const std::vector<std::pair<int, int>> entered = {{31, 93}, {400, 462}, {700, 702}, {12, 72}, {888, 890}};
+  struct Kind {
+    const char* name;
+    bool symmetric;
+    std::unique_ptr<LinearSolver> (*make)(bool reuse);
+  };
+  const Kind kinds[] = {
+      {"multifrontal Cholesky", true, [](bool reuse) { return makeMultifrontalCholeskySolver(Ordering::Auto, 1, reuse); }},
+      {"CHOLMOD", true, [](bool reuse) { return makeCholmodSolver(Ordering::Auto, reuse); }},
+      {"supernodal LU", false, [](bool reuse) { return makeSupernodalLuSolver(Ordering::Auto, 1, reuse); }}};
+  for (const Kind& kind : kinds) {
+    SCOPED_TRACE(kind.name);
+    const Sparse before = packingMatrix(side, {}, identity, kind.symmetric);
+    const Sparse after = packingMatrix(side, entered, identity, kind.symmetric);
+    const Sparse relabelled = packingMatrix(side, entered, shuffled, kind.symmetric);
+    ASSERT_GT(after.pattern.nnz(), before.pattern.nnz());
+    const auto freshFill = [&](const Sparse& m) {
+      auto fresh = kind.make(true);
+      fresh->analyse(m.pattern);
+      EXPECT_FALSE(fresh->orderingKept());
+      EXPECT_TRUE(fresh->factor(m.values.data()));
+      return fresh->factorNnz();
+    };
+    auto solver = kind.make(true);
+    solver->analyse(before.pattern);
+    EXPECT_FALSE(solver->orderingKept());
+    expectSolves(*solver, before, 31);
+    solver->analyse(after.pattern);
+    EXPECT_TRUE(solver->orderingKept());
+    expectSolves(*solver, after, 32);
+    EXPECT_LT(solver->factorNnz(), 1.05 * freshFill(after));
+    solver->analyse(relabelled.pattern);
+    EXPECT_FALSE(solver->orderingKept());
+    expectSolves(*solver, relabelled, 33);
+    EXPECT_EQ(solver->factorNnz(), freshFill(relabelled));
+
+    auto forgetful = kind.make(false);
+    forgetful->analyse(before.pattern);
+    forgetful->analyse(after.pattern);
+    EXPECT_FALSE(forgetful->orderingKept());
+    expectSolves(*forgetful, after, 34);
+    EXPECT_EQ(forgetful->factorNnz(), freshFill(after));
+  }
 }
 
 // A matrix that needs pivoting ([0 1; 1 0] blocks on the diagonal): the unpivoted LU fails its pivot floor
