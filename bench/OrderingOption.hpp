@@ -1,7 +1,8 @@
-// The --ordering, --cholesky and --lu options of the benchmark tools (gcd-bench, gcd-solve): each a table of
+// The --ordering, --cholesky, --lu and --pair-search options of the benchmark tools (gcd-bench, gcd-solve): each a table of
 // names and values, read and written by the same three functions.
 #pragma once
 
+#include "contact/PotentialContacts.hpp"
 #include "solver/SolverSettings.hpp"
 
 #include <cstddef>
@@ -24,6 +25,8 @@ inline constexpr Choice<ConicCholesky> kConicCholeskys[] = {
     {"cholmod", ConicCholesky::Cholmod}};
 inline constexpr Choice<ForceFormLu> kForceFormLus[] = {
     {"supernodal", ForceFormLu::Supernodal}, {"klu", ForceFormLu::Klu}, {"umfpack", ForceFormLu::Umfpack}};
+inline constexpr Choice<PairSearch> kPairSearches[] = {
+    {"auto", PairSearch::Auto}, {"triangulation", PairSearch::Triangulation}, {"grid", PairSearch::Grid}};
 
 /// The value named `name` in `table`, or none for an unknown name.
 template <class E, std::size_t N>

@@ -11,6 +11,7 @@
 //   --ordering auto|amd|metis|nesdis: the fill-reducing ordering (CHOLMOD's, the supernodal LU's)
 //   --cholesky auto|multifrontal|cholmod: the conic programs' Cholesky
 //   --lu supernodal|klu|umfpack: the force form's LU (non-associated steps)
+//   --pair-search auto|triangulation|grid: the search of potential grain pairs (ContactSettings::pairSearch)
 //   --reuse-ordering: with --steps K, a later step whose pattern changed is analysed on the earlier step's
 //                fill-reducing ordering (SolverSettings::reuseOrdering; by default a new ordering)
 //   --threads N: threads of gcd's own factorisations (SolverSettings::threads; 0, the default, follows
@@ -52,6 +53,7 @@ struct Options {
   gcd::ConicCholesky cholesky = gcd::ConicCholesky::Auto;
   int threads = 0;  // SolverSettings::threads: 0 follows OpenMP's thread count
   bool reuseOrdering = false;
+  gcd::PairSearch pairSearch = gcd::PairSearch::Auto;
   gcd::TriangulationKind triangulation = gcd::TriangulationKind::Regular;
   int steps = 1;
   unsigned long seed = 7;
@@ -108,6 +110,8 @@ Options parse(int argc, char** argv) {
       }
     } else if (arg == "--ordering") {
       choose("--ordering", gcd::bench::kOrderings, o.ordering);
+    } else if (arg == "--pair-search") {
+      choose("--pair-search", gcd::bench::kPairSearches, o.pairSearch);
     } else if (arg == "--reuse-ordering") {
       o.reuseOrdering = true;
     } else if (arg == "--threads") {
@@ -130,7 +134,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--reuse-ordering] [--threads N]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--pair-search auto|triangulation|grid] [--reuse-ordering] [--threads N]\n");
       std::exit(2);
     }
   }
@@ -190,7 +194,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"rolling_resistance\": %g, "
       "\"flow_rule_residual\": %.3e, \"linear_solves\": %d, \"substitution_seconds\": %.6f, "
       "\"iterations\": %d, \"peak_rss_mb\": %.1f, \"kkt_equilibrium\": %s, \"kkt_cone\": %s, "
-      "\"kkt_penetration\": %s, \"kkt_complementarity\": %s, \"substeps\": %d, \"added_contacts\": %d, \"ordering_kept\": %s}\n",
+      "\"kkt_penetration\": %s, \"kkt_complementarity\": %s, \"substeps\": %d, \"added_contacts\": %d, \"ordering_kept\": %s, \"pair_search\": \"%s\"}\n",
       n, opt.dimension, r.activeContacts, r.potentialContacts, r.solve.iterations, r.stepSeconds,
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
@@ -201,7 +205,8 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
       r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), jsonNumber(kkt.equilibrium).c_str(),
       jsonNumber(kkt.cone).c_str(), jsonNumber(kkt.penetration).c_str(), jsonNumber(kkt.complementarity).c_str(),
-      r.substeps, r.addedContacts, r.solve.orderingKept ? "true" : "false");
+      r.substeps, r.addedContacts, r.solve.orderingKept ? "true" : "false",
+      gcd::bench::choiceName(gcd::bench::kPairSearches, opt.pairSearch));
   std::fflush(stdout);
 }
 
@@ -220,6 +225,7 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   settings.solver.conicCholesky = opt.cholesky;
   settings.solver.threads = opt.threads;
   settings.solver.reuseOrdering = opt.reuseOrdering;
+  settings.contacts.pairSearch = opt.pairSearch;
   return settings;
 }
 

@@ -48,6 +48,7 @@ int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& a
   swept.reachFactor = 1.0;
   swept.absoluteReach = swept.minGap = 0.0;
   swept.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
+  swept.search = s.contacts.pairSearch;
   for (size_t i = 0; i < scene.discs.size(); ++i) {
     const std::array<double, 3> dx = discDisplacement(as, static_cast<int>(i), solvedUnknowns(as));
     swept.discReach[i] = Vec2(dx[0], dx[1]);
@@ -62,6 +63,7 @@ int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& a
   touching.wallReach.assign(scene.walls.size(), Vec2::Zero());
   touching.reachFactor = touching.absoluteReach = touching.minGap = 0.0;
   touching.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
+  touching.search = s.contacts.pairSearch;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
   const double L = as.lengthScale;  // the mean radius: the criterion's unit
   if (mayMeetOutsideProgram(swept.discReach, s.contacts.minGap * L)) {

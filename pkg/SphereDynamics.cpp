@@ -38,6 +38,7 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
   swept.reachFactor = 1.0;
   swept.absoluteReach = swept.minGap = 0.0;
   swept.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
+  swept.search = s.contacts.pairSearch;
   for (size_t i = 0; i < scene.spheres.size(); ++i) {
     const std::array<double, 6> d = sphereDisplacement(as, static_cast<int>(i), unknowns(as));
     swept.sphereReach[i] = Vec3(d[0], d[1], d[2]);
@@ -52,6 +53,7 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
   touching.wallReach.assign(scene.walls.size(), Vec3::Zero());
   touching.reachFactor = touching.absoluteReach = touching.minGap = 0.0;
   touching.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
+  touching.search = s.contacts.pairSearch;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
   const double L = as.lengthScale;  // the mean radius: the criterion's unit
   if (mayMeetOutsideProgram(swept.sphereReach, s.contacts.minGap * L)) {

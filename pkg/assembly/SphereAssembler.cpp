@@ -89,6 +89,7 @@ SphereReach sphereStepReach(const SphereScene& scene, const StepSettings& s) {
   reach.absoluteReach = s.contacts.absoluteReach;
   reach.minGap = s.contacts.minGap;
   reach.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
+  reach.search = s.contacts.pairSearch;
   reach.allEdges = s.contacts.edges == EdgePolicy::Always ||
                    (s.contacts.edges == EdgePolicy::Auto && s.mode == StepMode::Static);
   reach.sphereReach.resize(scene.spheres.size());

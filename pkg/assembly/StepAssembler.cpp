@@ -62,6 +62,7 @@ ReachInput stepReach(const Scene& scene, const StepSettings& s) {
   reach.absoluteReach = s.contacts.absoluteReach;
   reach.minGap = s.contacts.minGap;
   reach.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
+  reach.search = s.contacts.pairSearch;
   reach.allEdges = s.contacts.edges == EdgePolicy::Always ||
                    (s.contacts.edges == EdgePolicy::Auto && s.mode == StepMode::Static);
   reach.discReach.resize(scene.discs.size());

@@ -1,6 +1,7 @@
 #include "contact/PotentialContacts.hpp"
 
 #include "contact/GrainGeometry.hpp"
+#include "contact/GridSearch.hpp"
 #include "contact/TriangulationSearch.hpp"
 
 #include <CGAL/Delaunay_triangulation_2.h>
@@ -67,6 +68,7 @@ void findPotentialContactsBruteForce(const Scene& scene, const ReachInput& reach
 
 struct PotentialContactFinder::Impl {
   PairSearchWork work;
+  GridSearchWork gridWork;
   Adjacency adjacency;               // the triangulation's edges
   std::vector<CandidatePair> pairs;  // pairs within the criterion
 
@@ -116,6 +118,14 @@ void PotentialContactFinder::find(const Scene& scene, const ReachInput& reach, T
                                   std::vector<PotentialContact>& out) {
   out.clear();
   nonEdgePairs_ = 0;
+  const double rMean = meanRadius(scene);
+  if (findOnGrid<2>("disc", scene.discs, scene.walls, reach.discReach, reach, rMean,
+                    [&](int i, int k) { return discPairCutoff(reach, rMean, i, k); }, impl_->gridWork, impl_->pairs,
+                    out)) {
+    nonEdgePairs_ = -1;
+    appendWallContacts(scene, reach, rMean, out);
+    return;
+  }
   bool ok = false;
   if (scene.discs.size() >= 3) {
     if (kind == TriangulationKind::Regular) {
@@ -133,7 +143,7 @@ void PotentialContactFinder::find(const Scene& scene, const ReachInput& reach, T
     findPotentialContactsBruteForce(scene, reach, out);
     return;
   }
-  appendWallContacts(scene, reach, meanRadius(scene), out);
+  appendWallContacts(scene, reach, rMean, out);
 }
 
 }  // namespace gcd

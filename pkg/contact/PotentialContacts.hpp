@@ -45,6 +45,13 @@ enum class EdgePolicy {
   Never,
 };
 
+/// How the grain pairs within the criterion are found (the same pairs either way).
+enum class PairSearch {
+  Auto,           ///< a uniform grid when few grains fall in each grain's neighbouring cells, else the triangulation
+  Triangulation,  ///< the triangulation of the centres (`triangulation`), as in the paper
+  Grid,           ///< the grid whenever its cells do not outnumber the grains four to one (tests, comparisons)
+};
+
 struct ContactSettings {
   /// Safety factor on the relative free-flight displacement. Range >= 0.
   double reachFactor = 2.0;
@@ -54,6 +61,9 @@ struct ContactSettings {
   double minGap = 0.1;
   TriangulationKind triangulation = TriangulationKind::Regular;
   EdgePolicy edges = EdgePolicy::Auto;
+  /// The search of grain pairs (contact/GridSearch.hpp). A search that must add every triangulation edge
+  /// (edges) always triangulates.
+  PairSearch pairSearch = PairSearch::Auto;
   /// A posteriori check: after a solve the moved scene is searched for overlapping pairs (a triangulation
   /// of the new centres, and every disc against every wall), and the initial one for pairs that overlapped on
   /// the way (grains move along straight lines over a step: a pair whose gap is within its relative
@@ -91,6 +101,7 @@ struct ReachInput {
   double minGap = 0.1;          ///< in mean radii
   bool allEdges = false;        ///< add every triangulation edge whatever its gap
   int maxPairsPerGrain = 100;   ///< ContactSettings::maxPairsPerGrain
+  PairSearch search = PairSearch::Auto;  ///< ContactSettings::pairSearch
 };
 
 class PotentialContactFinder {
@@ -106,7 +117,8 @@ class PotentialContactFinder {
   void find(const Scene& scene, const ReachInput& reach, TriangulationKind kind,
             std::vector<PotentialContact>& out);
 
-  /// Number of disc-disc pairs of the last find() that are not edges of the triangulation.
+  /// Number of disc-disc pairs of the last find() that are not edges of the triangulation; -1 when they
+  /// were found on a grid (no triangulation).
   long nonEdgePairs() const { return nonEdgePairs_; }
 
  private:

@@ -1,6 +1,7 @@
 #include "contact/SphereContacts.hpp"
 
 #include "contact/GrainGeometry.hpp"
+#include "contact/GridSearch.hpp"
 #include "contact/TriangulationSearch.hpp"
 
 #include <CGAL/Delaunay_triangulation_3.h>
@@ -65,6 +66,7 @@ void findSphereContactsBruteForce(const SphereScene& scene, const SphereReach& r
 
 struct SphereContactFinder::Impl {
   PairSearchWork work;
+  GridSearchWork gridWork;
   std::vector<CandidatePair> pairs;
   Adjacency adjacency;  // the triangulation's edges
 
@@ -111,6 +113,14 @@ void SphereContactFinder::find(const SphereScene& scene, const SphereReach& reac
                                std::vector<SphereContact>& out) {
   out.clear();
   nonEdgePairs_ = 0;
+  const double rMean = meanRadius(scene);
+  if (findOnGrid<3>("sphere", scene.spheres, scene.walls, reach.sphereReach, reach, rMean,
+                    [&](int i, int k) { return spherePairCutoff(reach, rMean, i, k); }, impl_->gridWork,
+                    impl_->pairs, out)) {
+    nonEdgePairs_ = -1;
+    appendWallContacts(scene, reach, rMean, out);
+    return;
+  }
   bool ok = false;
   if (scene.spheres.size() >= 4) {
     if (kind == TriangulationKind::Regular) {
@@ -130,7 +140,7 @@ void SphereContactFinder::find(const SphereScene& scene, const SphereReach& reac
     findSphereContactsBruteForce(scene, reach, out);
     return;
   }
-  appendWallContacts(scene, reach, meanRadius(scene), out);
+  appendWallContacts(scene, reach, rMean, out);
 }
 
 }  // namespace gcd

@@ -36,6 +36,7 @@ struct SphereReach {
   double minGap = 0.1;            ///< in mean radii
   bool allEdges = false;          ///< add every triangulation edge whatever its gap
   int maxPairsPerGrain = 100;     ///< ContactSettings::maxPairsPerGrain
+  PairSearch search = PairSearch::Auto;  ///< ContactSettings::pairSearch
 };
 
 class SphereContactFinder {
@@ -49,7 +50,7 @@ class SphereContactFinder {
   /// when the sphere pairs exceed reach.maxPairsPerGrain per sphere.
   void find(const SphereScene& scene, const SphereReach& reach, TriangulationKind kind,
             std::vector<SphereContact>& out);
-  /// Sphere pairs of the last find() that are not edges of the triangulation.
+  /// Sphere pairs of the last find() that are not edges of the triangulation; -1 when found on a grid.
   long nonEdgePairs() const { return nonEdgePairs_; }
 
  private:

@@ -22,24 +22,48 @@ std::set<Key> keys(const std::vector<PotentialContact>& cs) {
   return out;
 }
 
-void expectSameAsBruteForce(const Scene& scene, const StepSettings& s, TriangulationKind kind) {
-  const ReachInput reach = stepReach(scene, s);
-  std::vector<PotentialContact> found, brute;
-  PotentialContactFinder finder;
-  finder.find(scene, reach, kind, found);
+// Every pair search (PairSearch) finds the brute-force set, each pair once with its geometry; the grid and
+// the triangulation return the same list, in the same order, bit for bit. `gridTaken`: whether the default
+// search (Auto) is expected to take the grid.
+void expectSameAsBruteForce(const Scene& scene, const StepSettings& s, TriangulationKind kind, bool gridTaken) {
+  ReachInput reach = stepReach(scene, s);
+  std::vector<PotentialContact> brute;
   findPotentialContactsBruteForce(scene, reach, brute);
-  const std::set<Key> a = keys(found), b = keys(brute);
-  EXPECT_EQ(a.size(), found.size()) << "duplicates";
-  for (const Key& k : b)
-    EXPECT_TRUE(a.count(k)) << "missed pair (" << std::get<0>(k) << ", " << std::get<1>(k) << ", wall "
-                            << std::get<2>(k) << ")";
-  for (const Key& k : a) EXPECT_TRUE(b.count(k)) << "pair outside the criterion";
-  for (size_t c = 0; c < found.size(); ++c) {
-    const PotentialContact& p = found[c];
-    if (p.wall >= 0) continue;
-    const Vec2 d = scene.discs[p.j].pos - scene.discs[p.i].pos;
-    EXPECT_NEAR(p.gap, d.norm() - scene.discs[p.i].radius - scene.discs[p.j].radius, 1e-12);
-    EXPECT_NEAR((p.normal - d.normalized()).norm(), 0.0, 1e-12);
+  const std::set<Key> b = keys(brute);
+  std::vector<PotentialContact> bySearch[3];
+  for (PairSearch search : {PairSearch::Triangulation, PairSearch::Grid, PairSearch::Auto}) {
+    SCOPED_TRACE(static_cast<int>(search));
+    reach.search = search;
+    std::vector<PotentialContact>& found = bySearch[static_cast<int>(search)];
+    PotentialContactFinder finder;
+    finder.find(scene, reach, kind, found);
+    if (search == PairSearch::Auto) {
+      EXPECT_EQ(finder.nonEdgePairs() < 0, gridTaken);
+    }
+    if (search == PairSearch::Triangulation) {
+      EXPECT_GE(finder.nonEdgePairs(), 0);
+    }
+    const std::set<Key> a = keys(found);
+    EXPECT_EQ(a.size(), found.size()) << "duplicates";
+    for (const Key& k : b)
+      EXPECT_TRUE(a.count(k)) << "missed pair (" << std::get<0>(k) << ", " << std::get<1>(k) << ", wall "
+                              << std::get<2>(k) << ")";
+    for (const Key& k : a) EXPECT_TRUE(b.count(k)) << "pair outside the criterion";
+    for (size_t c = 0; c < found.size(); ++c) {
+      const PotentialContact& p = found[c];
+      if (p.wall >= 0) continue;
+      const Vec2 d = scene.discs[p.j].pos - scene.discs[p.i].pos;
+      EXPECT_NEAR(p.gap, d.norm() - scene.discs[p.i].radius - scene.discs[p.j].radius, 1e-12);
+      EXPECT_NEAR((p.normal - d.normalized()).norm(), 0.0, 1e-12);
+    }
+  }
+  const auto& tri = bySearch[static_cast<int>(PairSearch::Triangulation)];
+  const auto& grid = bySearch[static_cast<int>(PairSearch::Grid)];
+  ASSERT_EQ(tri.size(), grid.size());
+  for (size_t c = 0; c < tri.size(); ++c) {
+    EXPECT_TRUE(tri[c].i == grid[c].i && tri[c].j == grid[c].j && tri[c].wall == grid[c].wall) << c;
+    EXPECT_EQ(tri[c].gap, grid[c].gap);
+    EXPECT_EQ(tri[c].normal, grid[c].normal);
   }
 }
 
@@ -50,7 +74,7 @@ TEST(PotentialContacts, DensePackingMatchesBruteForce) {
       StepSettings s;
       s.dt = 0.1;
       s.gravity = Vec3(0, -9.81, 0.0);
-      expectSameAsBruteForce(scene, s, kind);
+      expectSameAsBruteForce(scene, s, kind, true);
     }
   }
 }
@@ -77,16 +101,18 @@ TEST(PotentialContacts, FastDiluteGasMatchesBruteForce) {
   StepSettings s;
   s.dt = 0.1;
   for (TriangulationKind kind : {TriangulationKind::Regular, TriangulationKind::Delaunay}) {
-    expectSameAsBruteForce(scene, s, kind);
+    expectSameAsBruteForce(scene, s, kind, true);
     PotentialContactFinder finder;
     std::vector<PotentialContact> found;
+    s.contacts.pairSearch = PairSearch::Triangulation;
     finder.find(scene, stepReach(scene, s), kind, found);
     EXPECT_GT(finder.nonEdgePairs(), 0) << "the test should exercise pairs beyond triangulation edges";
+    s.contacts.pairSearch = PairSearch::Auto;
   }
 }
 
 // A time step whose free flight reaches every other disc: all 179,700 pairs of 600 discs are potential
-// contacts, 300 per disc. Refused above maxPairsPerGrain (triangulation search and brute force alike, naming
+// contacts, 300 per disc. Refused above maxPairsPerGrain (triangulation and grid search and brute force alike, naming
 // the disc of the longest free flight); found in full, the same as brute force, once the limit allows them.
 TEST(PotentialContacts, AStepWhoseFreeFlightReachesEveryDiscIsRefusedAboveTheLimit) {
   Scene scene = randomPacking(600, 1, 0.0);
@@ -99,16 +125,19 @@ TEST(PotentialContacts, AStepWhoseFreeFlightReachesEveryDiscIsRefusedAboveTheLim
   std::vector<PotentialContact> found;
   PotentialContactFinder finder;
   const std::string fastest = "disc " + std::to_string(scene.discs[17].id) + " (index 17)";
-  for (TriangulationKind kind : {TriangulationKind::Regular, TriangulationKind::Delaunay}) {
-    try {
-      finder.find(scene, reach, kind, found);
-      ADD_FAILURE() << "no InputError";
-    } catch (const InputError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find("contacts.maxPairsPerGrain = 100"), std::string::npos) << what;
-      EXPECT_NE(what.find(fastest), std::string::npos) << what;
+  for (PairSearch search : {PairSearch::Auto, PairSearch::Grid})  // Auto: the triangulation (a cell would hold all)
+    for (TriangulationKind kind : {TriangulationKind::Regular, TriangulationKind::Delaunay}) {
+      reach.search = search;
+      try {
+        finder.find(scene, reach, kind, found);
+        ADD_FAILURE() << "no InputError";
+      } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("contacts.maxPairsPerGrain = 100"), std::string::npos) << what;
+        EXPECT_NE(what.find(fastest), std::string::npos) << what;
+      }
     }
-  }
+  reach.search = PairSearch::Auto;
   EXPECT_THROW(findPotentialContactsBruteForce(scene, reach, found), InputError);
   reach.maxPairsPerGrain = 300;  // exactly all pairs: 600 * 299.5 < 600 * 300
   finder.find(scene, reach, TriangulationKind::Regular, found);
@@ -116,15 +145,15 @@ TEST(PotentialContacts, AStepWhoseFreeFlightReachesEveryDiscIsRefusedAboveTheLim
   for (const PotentialContact& c : found) pairs += c.wall < 0 ? 1 : 0;
   EXPECT_EQ(pairs, 600L * 599 / 2);
   s.contacts.maxPairsPerGrain = 300;
-  expectSameAsBruteForce(scene, s, TriangulationKind::Delaunay);
+  expectSameAsBruteForce(scene, s, TriangulationKind::Delaunay, false);
 }
 
-TEST(PotentialContacts, TinyAndCollinearScenesUseBruteForce) {
+TEST(PotentialContacts, TinyAndCollinearScenesMatchBruteForce) {
   Scene scene;
   for (int i = 0; i < 5; ++i) scene.discs.push_back(makeDisc(i, Vec2(2.0 * i, 0.0), 1.0));
   StepSettings s;
   s.dt = 0.1;
-  expectSameAsBruteForce(scene, s, TriangulationKind::Regular);
+  expectSameAsBruteForce(scene, s, TriangulationKind::Regular, true);
   std::vector<PotentialContact> found;
   PotentialContactFinder finder;
   finder.find(scene, stepReach(scene, s), TriangulationKind::Regular, found);

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <tuple>
 
@@ -23,32 +24,57 @@ std::set<Key> keys(const std::vector<SphereContact>& cs) {
   return out;
 }
 
-// Returns the number of pairs that are not triangulation edges.
-long expectSameAsBruteForce(const SphereScene& scene, const StepSettings& s, TriangulationKind kind) {
-  const SphereReach reach = sphereStepReach(scene, s);
-  std::vector<SphereContact> found, brute;
-  SphereContactFinder finder;
-  finder.find(scene, reach, kind, found);
+// Every pair search (PairSearch) finds the brute-force set, each pair once with its geometry; the grid and
+// the triangulation return the same list, in the same order, bit for bit.
+struct Searched {
+  long nonEdgePairs;  ///< of the triangulation search: pairs that are not triangulation edges
+  bool autoGrid;      ///< the default search (Auto) took the grid
+};
+
+Searched expectSameAsBruteForce(const SphereScene& scene, const StepSettings& s, TriangulationKind kind) {
+  SphereReach reach = sphereStepReach(scene, s);
+  std::vector<SphereContact> brute;
   findSphereContactsBruteForce(scene, reach, brute);
-  const std::set<Key> a = keys(found), b = keys(brute);
-  EXPECT_EQ(a.size(), found.size()) << "duplicates";
-  for (const Key& k : b)
-    EXPECT_TRUE(a.count(k)) << "missed pair (" << std::get<0>(k) << ", " << std::get<1>(k) << ", wall "
-                            << std::get<2>(k) << ")";
-  for (const Key& k : a) EXPECT_TRUE(b.count(k)) << "pair outside the criterion";
-  for (const SphereContact& p : found) {
-    if (p.wall >= 0) continue;
-    const Vec3 d = scene.spheres[p.j].pos - scene.spheres[p.i].pos;
-    EXPECT_NEAR(p.gap, d.norm() - scene.spheres[p.i].radius - scene.spheres[p.j].radius, 1e-12);
-    EXPECT_NEAR((p.normal - d.normalized()).norm(), 0.0, 1e-12);
+  const std::set<Key> b = keys(brute);
+  std::vector<SphereContact> bySearch[3];
+  Searched out{0, false};
+  for (PairSearch search : {PairSearch::Triangulation, PairSearch::Grid, PairSearch::Auto}) {
+    SCOPED_TRACE(static_cast<int>(search));
+    reach.search = search;
+    std::vector<SphereContact>& found = bySearch[static_cast<int>(search)];
+    SphereContactFinder finder;
+    finder.find(scene, reach, kind, found);
+    if (search == PairSearch::Triangulation) out.nonEdgePairs = finder.nonEdgePairs();
+    if (search == PairSearch::Auto) out.autoGrid = finder.nonEdgePairs() < 0;
+    const std::set<Key> a = keys(found);
+    EXPECT_EQ(a.size(), found.size()) << "duplicates";
+    for (const Key& k : b)
+      EXPECT_TRUE(a.count(k)) << "missed pair (" << std::get<0>(k) << ", " << std::get<1>(k) << ", wall "
+                              << std::get<2>(k) << ")";
+    for (const Key& k : a) EXPECT_TRUE(b.count(k)) << "pair outside the criterion";
+    for (const SphereContact& p : found) {
+      if (p.wall >= 0) continue;
+      const Vec3 d = scene.spheres[p.j].pos - scene.spheres[p.i].pos;
+      EXPECT_NEAR(p.gap, d.norm() - scene.spheres[p.i].radius - scene.spheres[p.j].radius, 1e-12);
+      EXPECT_NEAR((p.normal - d.normalized()).norm(), 0.0, 1e-12);
+    }
   }
-  return finder.nonEdgePairs();
+  EXPECT_GE(out.nonEdgePairs, 0);
+  const auto& tri = bySearch[static_cast<int>(PairSearch::Triangulation)];
+  const auto& grid = bySearch[static_cast<int>(PairSearch::Grid)];
+  EXPECT_EQ(tri.size(), grid.size());
+  for (size_t c = 0; c < std::min(tri.size(), grid.size()); ++c) {
+    EXPECT_TRUE(tri[c].i == grid[c].i && tri[c].j == grid[c].j && tri[c].wall == grid[c].wall) << c;
+    EXPECT_EQ(tri[c].gap, grid[c].gap);
+    EXPECT_EQ(tri[c].normal, grid[c].normal);
+  }
+  return out;
 }
 
 TEST(SphereContacts, DensePackingsMatchBruteForce) {
   for (TriangulationKind kind : {TriangulationKind::Regular, TriangulationKind::Delaunay})
     for (std::uint64_t seed : {1u, 2u})
-      expectSameAsBruteForce(randomSpherePacking(800, seed, 2.0), sphereStep(), kind);
+      EXPECT_TRUE(expectSameAsBruteForce(randomSpherePacking(800, seed, 2.0), sphereStep(), kind).autoGrid);
   // The static limit adds every triangulation edge.
   StepSettings st = sphereStep();
   st.mode = StepMode::Static;
@@ -79,11 +105,11 @@ TEST(SphereContacts, FastDiluteGasMatchesBruteForce) {
   StepSettings s = sphereStep();
   s.dt = 0.05;
   for (TriangulationKind kind : {TriangulationKind::Regular, TriangulationKind::Delaunay})
-    EXPECT_GT(expectSameAsBruteForce(scene, s, kind), 100) << "the test should exercise pairs beyond edges";
+    EXPECT_GT(expectSameAsBruteForce(scene, s, kind).nonEdgePairs, 100) << "the test should exercise pairs beyond edges";
 }
 
 // The 3D counterpart: a free flight that reaches every other sphere of 300 (149.5 pairs per sphere) is refused
-// above maxPairsPerGrain, by the search and by brute force, and found in full below it.
+// above maxPairsPerGrain, by the triangulation and grid searches and by brute force, and found in full below it.
 TEST(SphereContacts, AStepWhoseFreeFlightReachesEverySphereIsRefusedAboveTheLimit) {
   SphereScene scene = randomSpherePacking(300, 2, 0.0);
   scene.spheres[5].vel = Vec3(0.0, 80.0, 0.0);
@@ -92,14 +118,18 @@ TEST(SphereContacts, AStepWhoseFreeFlightReachesEverySphereIsRefusedAboveTheLimi
   SphereReach reach = sphereStepReach(scene, s);
   std::vector<SphereContact> found;
   SphereContactFinder finder;
-  try {
-    finder.find(scene, reach, TriangulationKind::Regular, found);
-    ADD_FAILURE() << "no InputError";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("per sphere"), std::string::npos) << what;
-    EXPECT_NE(what.find("sphere " + std::to_string(scene.spheres[5].id) + " (index 5)"), std::string::npos) << what;
+  for (PairSearch search : {PairSearch::Auto, PairSearch::Grid}) {  // Auto: the triangulation
+    reach.search = search;
+    try {
+      finder.find(scene, reach, TriangulationKind::Regular, found);
+      ADD_FAILURE() << "no InputError";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("per sphere"), std::string::npos) << what;
+      EXPECT_NE(what.find("sphere " + std::to_string(scene.spheres[5].id) + " (index 5)"), std::string::npos) << what;
+    }
   }
+  reach.search = PairSearch::Auto;
   EXPECT_THROW(findSphereContactsBruteForce(scene, reach, found), InputError);
   s.contacts.maxPairsPerGrain = 150;
   expectSameAsBruteForce(scene, s, TriangulationKind::Delaunay);
