@@ -11,6 +11,7 @@
 //   --ordering auto|amd|metis|nesdis: the fill-reducing ordering (CHOLMOD's, the supernodal LU's)
 //   --cholesky auto|multifrontal|cholmod: the conic programs' Cholesky
 //   --lu supernodal|klu|umfpack: the force form's LU (non-associated steps)
+//   --centrality-correctors K: Gondzio correctors per iteration (SolverSettings::centralityCorrectors)
 //   --pair-search auto|triangulation|grid: the search of potential grain pairs (ContactSettings::pairSearch)
 //   --reuse-ordering: with --steps K, a later step whose pattern changed is analysed on the earlier step's
 //                fill-reducing ordering (SolverSettings::reuseOrdering; by default a new ordering)
@@ -54,6 +55,7 @@ struct Options {
   int threads = 0;  // SolverSettings::threads: 0 follows OpenMP's thread count
   bool reuseOrdering = false;
   gcd::PairSearch pairSearch = gcd::PairSearch::Auto;
+  int centralityCorrectors = gcd::SolverSettings{}.centralityCorrectors;
   gcd::TriangulationKind triangulation = gcd::TriangulationKind::Regular;
   int steps = 1;
   unsigned long seed = 7;
@@ -110,6 +112,12 @@ Options parse(int argc, char** argv) {
       }
     } else if (arg == "--ordering") {
       choose("--ordering", gcd::bench::kOrderings, o.ordering);
+    } else if (arg == "--centrality-correctors") {
+      o.centralityCorrectors = std::atoi(value().c_str());
+      if (o.centralityCorrectors < 0 || o.centralityCorrectors > 10) {
+        std::fprintf(stderr, "gcd-bench: --centrality-correctors must be 0 to 10\n");
+        std::exit(2);
+      }
     } else if (arg == "--pair-search") {
       choose("--pair-search", gcd::bench::kPairSearches, o.pairSearch);
     } else if (arg == "--reuse-ordering") {
@@ -134,7 +142,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--pair-search auto|triangulation|grid] [--reuse-ordering] [--threads N]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--centrality-correctors K] [--pair-search auto|triangulation|grid] [--reuse-ordering] [--threads N]\n");
       std::exit(2);
     }
   }
@@ -226,6 +234,7 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   settings.solver.threads = opt.threads;
   settings.solver.reuseOrdering = opt.reuseOrdering;
   settings.contacts.pairSearch = opt.pairSearch;
+  settings.solver.centralityCorrectors = opt.centralityCorrectors;
   return settings;
 }
 
