@@ -28,7 +28,33 @@ using Quaternion = Eigen::Quaternion<double>;
   throw InputError(os.str());
 }
 
-std::string blockedOf(const bp::object& state) { return bp::extract<std::string>(state.attr("blockedDOFs")); }
+// Attributes read and written at every step through names made once: boost.python's obj.attr("name") builds
+// the name's Python string at every call (PyObject_GetAttrString), a dozen times per body and step.
+struct Names {
+  PyObject *id, *isStandalone, *shape, *state, *blockedDOFs, *pos, *ori, *vel, *angVel, *inertia, *radius, *mass,
+      *mat;
+};
+const Names& names() {
+  // Interned strings kept for the process (plain pointers: no destructor after the interpreter has gone).
+  static const Names n{PyUnicode_InternFromString("id"),      PyUnicode_InternFromString("isStandalone"),
+                       PyUnicode_InternFromString("shape"),   PyUnicode_InternFromString("state"),
+                       PyUnicode_InternFromString("blockedDOFs"), PyUnicode_InternFromString("pos"),
+                       PyUnicode_InternFromString("ori"),     PyUnicode_InternFromString("vel"),
+                       PyUnicode_InternFromString("angVel"),  PyUnicode_InternFromString("inertia"),
+                       PyUnicode_InternFromString("radius"),  PyUnicode_InternFromString("mass"),
+                       PyUnicode_InternFromString("mat")};
+  return n;
+}
+bp::object getAttr(const bp::object& o, PyObject* name) {
+  PyObject* value = PyObject_GetAttr(o.ptr(), name);
+  if (value == nullptr) bp::throw_error_already_set();
+  return bp::object(bp::handle<>(value));
+}
+void setAttr(const bp::object& o, PyObject* name, const bp::object& value) {
+  if (PyObject_SetAttr(o.ptr(), name, value.ptr()) < 0) bp::throw_error_already_set();
+}
+
+std::string blockedOf(const bp::object& state) { return bp::extract<std::string>(getAttr(state, names().blockedDOFs)); }
 
 bool holds(const std::string& blocked, const char* letters) {
   for (const char* c = letters; *c; ++c)
@@ -112,8 +138,8 @@ class MaterialCache {
  public:
   explicit MaterialCache(double rollingOverride) : override_(rollingOverride) {}
   std::pair<double, double> of(const bp::object& body, int id) {
-    bp::object mat = body.attr("mat");
-    const int matId = bp::extract<int>(mat.attr("id"));
+    bp::object mat = getAttr(body, names().mat);
+    const int matId = bp::extract<int>(getAttr(mat, names().id));
     if (matId >= 0) {
       if (static_cast<size_t>(matId) >= byId_.size()) byId_.resize(static_cast<size_t>(matId) + 1);
       if (!byId_[matId].first) byId_[matId] = {true, read(body, id)};
@@ -183,15 +209,16 @@ std::vector<PendingWall> readBodies(const bp::object& O, double rollingOverride,
   grains.clear();
   grains.reserve(static_cast<size_t>(nb));
   std::vector<PendingWall> walls;
+  const Names& n = names();
   for (long k = 0; k < nb; ++k) {
     const bp::object b = bodies[k];
     if (b.is_none()) continue;
-    const int id = bp::extract<int>(b.attr("id"));
-    if (bp::extract<bool>(b.attr("isClump")) || bp::extract<bool>(b.attr("isClumpMember")))
+    const int id = bp::extract<int>(getAttr(b, n.id));
+    if (!bp::extract<bool>(getAttr(b, n.isStandalone)))  // a clump or a clump member
       bodyError(id, "clumps are not supported yet");
-    const bp::object shape = b.attr("shape");
+    const bp::object shape = getAttr(b, n.shape);
     const PyObject* type = reinterpret_cast<PyObject*>(Py_TYPE(shape.ptr()));
-    const bp::object state = b.attr("state");
+    const bp::object state = getAttr(b, n.state);
     if (type == wallType) {
       walls.push_back(readWall(b, state, forceOf, id, materials));
       continue;
@@ -202,15 +229,15 @@ std::vector<PendingWall> readBodies(const bp::object& O, double rollingOverride,
     g.id = id;
     g.state = state;
     g.blocked = blockedOf(state);
-    g.pos = bp::extract<Vector3>(state.attr("pos"));
-    g.ori = bp::extract<Quaternion>(state.attr("ori"));
-    g.vel = bp::extract<Vector3>(state.attr("vel"));
-    g.angVel = bp::extract<Vector3>(state.attr("angVel"));
-    g.inertia = bp::extract<Vector3>(state.attr("inertia"));
+    g.pos = bp::extract<Vector3>(getAttr(state, n.pos));
+    g.ori = bp::extract<Quaternion>(getAttr(state, n.ori));
+    g.vel = bp::extract<Vector3>(getAttr(state, n.vel));
+    g.angVel = bp::extract<Vector3>(getAttr(state, n.angVel));
+    g.inertia = bp::extract<Vector3>(getAttr(state, n.inertia));
     g.force = bp::extract<Vector3>(forceOf(id));
     g.torque = bp::extract<Vector3>(torqueOf(id));
-    g.radius = bp::extract<double>(shape.attr("radius"));
-    g.mass = bp::extract<double>(state.attr("mass"));
+    g.radius = bp::extract<double>(getAttr(shape, n.radius));
+    g.mass = bp::extract<double>(getAttr(state, n.mass));
     std::tie(g.friction, g.rolling) = materials.of(b, id);
     grains.push_back(std::move(g));
   }
@@ -383,9 +410,9 @@ void YadeStepper::writeDiscs(double dt) {
     const DiscState& o = last_.discs[i];
     const BodyRef& ref = grainBodies_[i];
     const double dphi = o.angle - scene_.discs[i].angle;
-    bp::setattr(ref.state, "pos", bp::object(Vector3(o.pos.x(), o.pos.y(), ref.z)));
-    bp::setattr(ref.state, "vel", bp::object(Vector3(o.vel.x(), o.vel.y(), ref.velZ)));
-    bp::setattr(ref.state, "angVel", bp::object(Vector3(ref.angVel.x(), ref.angVel.y(), o.angVel)));
+    setAttr(ref.state, names().pos, bp::object(Vector3(o.pos.x(), o.pos.y(), ref.z)));
+    setAttr(ref.state, names().vel, bp::object(Vector3(o.vel.x(), o.vel.y(), ref.velZ)));
+    setAttr(ref.state, names().angVel, bp::object(Vector3(ref.angVel.x(), ref.angVel.y(), o.angVel)));
     bp::setattr(ref.state, "ori",
                 bp::object(Quaternion(Eigen::AngleAxisd(dphi, Vector3::UnitZ()) * ref.ori).normalized()));
   }
@@ -393,8 +420,8 @@ void YadeStepper::writeDiscs(double dt) {
     const BodyRef& ref = wallBodies_[w];
     const Vec2& p = last_.wallPoints[w];
     const Vec2& v = last_.wallVelocities[w];
-    bp::setattr(ref.state, "pos", bp::object(Vector3(p.x(), p.y(), ref.z + dt * ref.velZ)));
-    if (scene_.walls[w].forceControlled) bp::setattr(ref.state, "vel", bp::object(Vector3(v.x(), v.y(), ref.velZ)));
+    setAttr(ref.state, names().pos, bp::object(Vector3(p.x(), p.y(), ref.z + dt * ref.velZ)));
+    if (scene_.walls[w].forceControlled) setAttr(ref.state, names().vel, bp::object(Vector3(v.x(), v.y(), ref.velZ)));
   }
 }
 
@@ -402,15 +429,15 @@ void YadeStepper::writeSpheres() {
   for (size_t i = 0; i < sphereScene_.spheres.size(); ++i) {
     const SphereState& o = last3_.spheres[i];
     const bp::object& st = grainBodies_[i].state;
-    bp::setattr(st, "pos", bp::object(Vector3(o.pos)));
-    bp::setattr(st, "vel", bp::object(Vector3(o.vel)));
-    bp::setattr(st, "angVel", bp::object(Vector3(o.angVel)));
-    bp::setattr(st, "ori", bp::object(Quaternion(o.ori)));
+    setAttr(st, names().pos, bp::object(Vector3(o.pos)));
+    setAttr(st, names().vel, bp::object(Vector3(o.vel)));
+    setAttr(st, names().angVel, bp::object(Vector3(o.angVel)));
+    setAttr(st, names().ori, bp::object(Quaternion(o.ori)));
   }
   for (size_t w = 0; w < wallBodies_.size(); ++w) {
     const bp::object& st = wallBodies_[w].state;
-    bp::setattr(st, "pos", bp::object(Vector3(last3_.wallPoints[w])));
-    if (sphereScene_.walls[w].forceControlled) bp::setattr(st, "vel", bp::object(Vector3(last3_.wallVelocities[w])));
+    setAttr(st, names().pos, bp::object(Vector3(last3_.wallPoints[w])));
+    if (sphereScene_.walls[w].forceControlled) setAttr(st, names().vel, bp::object(Vector3(last3_.wallVelocities[w])));
   }
 }
 

@@ -122,6 +122,14 @@ def test_bad_scene_fails_with_a_clear_message_and_moves_nothing(O):
         O.step()
     assert snapshot(O) == before
     assert O.iter == 0
+    O.bodies.erase(plain)
+    members = [O.bodies.append(utils.sphere((8 + 0.8 * k, 5, 0), 0.5, material=m)) for k in range(2)]
+    clump = O.bodies.clump(members)
+    before = snapshot(O)
+    with pytest.raises(RuntimeError, match="body %d: clumps are not supported yet" % min([clump] + members)):
+        O.step()
+    assert snapshot(O) == before
+    assert O.iter == 0
 
 
 def test_a_scene_that_fails_to_read_leaves_the_last_step_reported(O):
