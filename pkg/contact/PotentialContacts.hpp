@@ -1,5 +1,6 @@
 // Potential contacts of a step (paper 2.8): disc-disc pairs found through a CGAL triangulation of the centres
-// and disc-wall pairs, both filtered by one documented gap criterion.
+// (or, where grains move little, a uniform grid: contact/GridSearch.hpp, the same pairs) and disc-wall pairs,
+// both filtered by one documented gap criterion.
 //
 // Criterion. Let u_i be disc i's free-flight displacement over the step (what it would travel with no
 // contact: dt v_i + theta dt^2 a_i in the dynamic mode, with a_i the external acceleration and gravity; dt v_i
