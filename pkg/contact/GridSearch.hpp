@@ -5,10 +5,9 @@
 // With cells of that side, such a pair lies in the same cell or in neighbouring ones (3^D cells around
 // each grain): the search is complete by construction, and returns exactly the pairs of the triangulation
 // search (the tests compare both with brute force). It costs O(grains x grains per 3^D cells) with no
-// triangulation to build; it is used when that is small: a dense, nearly monodisperse packing whose grains
-// move little over the step (a settled or slowly flowing deposit, the a-posteriori check of the moved
-// scene), and the triangulation when grains move far or the radii spread widely (a cell then holds many
-// grains), or the grains spread so thinly over their bounding box that the cells would outnumber them.
+// triangulation to build, and is used while that is the cheaper (kGridCandidatesPerGrain): the triangulation
+// where the cells hold many grains (a fast grain or a wide spread of radii makes them large) or the grains
+// spread so thinly over their bounding box that the cells would outnumber them.
 #pragma once
 
 #include "contact/GrainGeometry.hpp"
@@ -22,11 +21,16 @@
 
 namespace gcd {
 
-/// The grid search is taken when it visits at most this many candidates per grain (estimated from the
-/// grains' mean density over their bounding box; the triangulation search visits tens per grain, but its
-/// triangulation costs about a microsecond per grain in 2D and ten in 3D, a candidate ten nanoseconds) and
-/// needs at most kGridCellsPerGrain cells per grain.
-constexpr double kGridCandidatesPerGrain = 300.0;
+/// The grid search is taken when it visits at most kGridCandidatesPerGrain[D] candidates per grain
+/// (estimated from the grains' mean density over their bounding box) and needs at most kGridCellsPerGrain
+/// cells per grain. Measured (gcd-bench settled deposits, one thread, per search): the grid costs about
+/// 0.6 us per grain plus 3 ns per candidate, the triangulation search at least 2.8 us per disc and 12.6 us per
+/// sphere, more as the reach grows (its search balls grow with it: with every grain's reach larger, 1,500
+/// discs at 2,250 candidates per grain, the grid was still 3.7x faster, 1,000 spheres at 1,000 candidates
+/// 9.6x). The limits keep the grid where it costs no more than the triangulation's least, which is what the
+/// triangulation costs when a single fast grain sets the cells' size for all: 500 candidates for discs, 2,000
+/// for spheres.
+constexpr double kGridCandidatesPerGrain[4] = {0.0, 0.0, 500.0, 2000.0};
 constexpr double kGridCellsPerGrain = 4.0;
 
 /// Workspace of gridPairs, reused between calls.
@@ -51,7 +55,7 @@ struct Grid {
 };
 
 /// The grid for grains at pos(0..n-1) and a pair reach (centre distance) of at most `reach`; false when it
-/// needs more than kGridCellsPerGrain cells per grain or, unless `anyCost`, when the grid search would cost
+/// needs more than kGridCellsPerGrain cells per grain or, unless `anyCost`, when the grid search could cost
 /// more than the triangulation (kGridCandidatesPerGrain).
 template <int D, class Pos>
 bool planGrid(int n, double reach, Pos pos, bool anyCost, Grid<D>& grid) {
@@ -77,7 +81,7 @@ bool planGrid(int n, double reach, Pos pos, bool anyCost, Grid<D>& grid) {
   }
   grid.side = side;
   const double candidates = std::pow(3.0 * side, D) * n / volume;
-  return cells <= kGridCellsPerGrain * n && (anyCost || candidates <= kGridCandidatesPerGrain);
+  return cells <= kGridCellsPerGrain * n && (anyCost || candidates <= kGridCandidatesPerGrain[D]);
 }
 
 /// Every pair (i < j) whose gap |x_j - x_i| - r_i - r_j is at most cutoff(i, j), sorted by (i, j), each
