@@ -32,7 +32,7 @@ using Quaternion = Eigen::Quaternion<double>;
 // the name's Python string at every call (PyObject_GetAttrString), a dozen times per body and step.
 struct Names {
   PyObject *id, *isStandalone, *shape, *state, *blockedDOFs, *pos, *ori, *vel, *angVel, *inertia, *radius, *mass,
-      *mat;
+      *mat, *phys, *normalForce, *shearForce;
 };
 const Names& names() {
   // Interned strings kept for the process (plain pointers: no destructor after the interpreter has gone).
@@ -42,7 +42,8 @@ const Names& names() {
                        PyUnicode_InternFromString("ori"),     PyUnicode_InternFromString("vel"),
                        PyUnicode_InternFromString("angVel"),  PyUnicode_InternFromString("inertia"),
                        PyUnicode_InternFromString("radius"),  PyUnicode_InternFromString("mass"),
-                       PyUnicode_InternFromString("mat")};
+                       PyUnicode_InternFromString("mat"),     PyUnicode_InternFromString("phys"),
+                       PyUnicode_InternFromString("normalForce"), PyUnicode_InternFromString("shearForce")};
   return n;
 }
 bp::object getAttr(const bp::object& o, PyObject* name) {
@@ -634,12 +635,13 @@ void YadeStepper::mirror(const bp::object& O) {
   const auto t0 = Clock::now();
   O.attr("interactions").attr("clear")();
   const bp::object create = bp::import("yade.utils").attr("createInteraction");
+  const Names& n = names();
   const auto put = [&](const auto& c, const Vector3& normal, const Vector3& q) {
     if (c.state == ContactState::Open) return;
     const bp::object i = c.wall ? create(c.b, c.a) : create(c.a, c.b);
-    const bp::object phys = i.attr("phys");
-    bp::setattr(phys, "normalForce", bp::object(Vector3(c.p * normal)));
-    bp::setattr(phys, "shearForce", bp::object(Vector3((c.wall ? -1.0 : 1.0) * q)));
+    const bp::object phys = getAttr(i, n.phys);
+    setAttr(phys, n.normalForce, bp::object(Vector3(c.p * normal)));
+    setAttr(phys, n.shearForce, bp::object(Vector3((c.wall ? -1.0 : 1.0) * q)));
   };
   if (dimension_ == 2) {
     for (const ContactResult& c : last_.contacts) {
