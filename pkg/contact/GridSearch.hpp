@@ -70,18 +70,22 @@ bool planGrid(int n, double reach, Pos pos, bool anyCost, Grid<D>& grid) {
       hi[d] = std::max(hi[d], pos(i)[d]);
     }
   double volume = 1.0, cells = 1.0;
+  std::array<double, D> count;
   for (int d = 0; d < D; ++d) {
     const double extent = hi[d] - lo[d];
     if (!std::isfinite(extent)) return false;
-    const double count = std::floor(extent / side) + 1.0;
-    cells *= count;
-    volume *= count * side;  // the cells' volume: at least side^D, whatever the extent
+    count[d] = std::floor(extent / side) + 1.0;
+    cells *= count[d];
+    volume *= count[d] * side;  // the cells' volume: at least side^D, whatever the extent
+  }
+  const double candidates = std::pow(3.0 * side, D) * n / volume;
+  if (!(cells <= kGridCellsPerGrain * n) || !(anyCost || candidates <= kGridCandidatesPerGrain[D])) return false;
+  for (int d = 0; d < D; ++d) {
     grid.lower[d] = lo[d];
-    grid.count[d] = static_cast<long>(count);
+    grid.count[d] = static_cast<long>(count[d]);
   }
   grid.side = side;
-  const double candidates = std::pow(3.0 * side, D) * n / volume;
-  return cells <= kGridCellsPerGrain * n && (anyCost || candidates <= kGridCandidatesPerGrain[D]);
+  return true;
 }
 
 /// Every pair (i < j) whose gap |x_j - x_i| - r_i - r_j is at most cutoff(i, j), sorted by (i, j), each

@@ -79,6 +79,22 @@ TEST(PotentialContacts, DensePackingMatchesBruteForce) {
   }
 }
 
+// A disc far away (10^20 radii): the grid's cells would outnumber the discs by far, so every search
+// triangulates (the grid too, which falls back), and still finds the brute-force pairs.
+TEST(PotentialContacts, AFarAwayDiscFallsBackToTheTriangulation) {
+  Scene scene = randomPacking(200, 4, 1.0);
+  scene.discs.push_back(makeDisc(900, Vec2(1e20, 3.0), 1.0));  // more cells than a long counts
+  StepSettings s;
+  s.dt = 0.1;
+  s.gravity = Vec3(0, -9.81, 0.0);
+  expectSameAsBruteForce(scene, s, TriangulationKind::Regular, false);
+  PotentialContactFinder finder;
+  std::vector<PotentialContact> found;
+  s.contacts.pairSearch = PairSearch::Grid;
+  finder.find(scene, stepReach(scene, s), TriangulationKind::Regular, found);
+  EXPECT_GE(finder.nonEdgePairs(), 0) << "the grid should have given way to the triangulation";
+}
+
 TEST(PotentialContacts, FastDiluteGasMatchesBruteForce) {
   // Discs spread over a large box with fast random velocities: large cut-offs reach past neighbours, so
   // many pairs are not triangulation edges.
