@@ -71,6 +71,7 @@ const std::vector<Attribute>& table() {
       plain<double>("rollingResistance", [](EngineSettings& e) -> double& { return e.rollingResistance; }),
       plain<int>("maxSplits", [](EngineSettings& e) -> int& { return e.step.maxSplits; }),
       plain<int>("splitAlmostSolved", [](EngineSettings& e) -> int& { return e.step.splitAlmostSolved; }),
+      plain<int>("halvesAfterSplit", [](EngineSettings& e) -> int& { return e.step.halvesAfterSplit; }),
       // The contact model from two switches: frictionless wins; otherwise rolling free or locked.
       {"frictionless",
        [](EngineSettings& e, const bp::object& v) {

@@ -81,7 +81,8 @@ void ContactDynamics::setExport(const std::string& directory, const std::string&
 
 StepResult ContactDynamics::step(const Scene& scene) {
   return takeStep(
-      scene, settings_, export_, [this](const Scene& s) { return stepOnce(s); }, &ContactDynamics::apply);
+      scene, settings_, export_, splitMemory_, [this](const Scene& s) { return stepOnce(s); },
+      &ContactDynamics::apply);
 }
 
 StepResult ContactDynamics::stepOnce(const Scene& scene) {

@@ -72,6 +72,7 @@ class ContactDynamics {
   ConicSolution conicSolution_;
   LcpSolution lcpSolution_;
   ProblemExport export_;
+  SplitMemory splitMemory_;  ///< StepSettings::halvesAfterSplit
 };
 
 }  // namespace gcd

@@ -69,7 +69,8 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
 
 SphereStepResult SphereDynamics::step(const SphereScene& scene) {
   return takeStep(
-      scene, settings_, export_, [this](const SphereScene& s) { return stepOnce(s); }, &SphereDynamics::apply);
+      scene, settings_, export_, splitMemory_, [this](const SphereScene& s) { return stepOnce(s); },
+      &SphereDynamics::apply);
 }
 
 SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene) {

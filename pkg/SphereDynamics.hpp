@@ -66,6 +66,7 @@ class SphereDynamics {
   LcpProblem lcp_;          ///< non-associated sliding (SphereAssembler.hpp)
   LcpSolution lcpSolution_;
   ProblemExport export_;
+  SplitMemory splitMemory_;  ///< StepSettings::halvesAfterSplit
 };
 
 /// scene.tangentialForces from a solved result: the q of every loaded contact, oriented with the smaller id

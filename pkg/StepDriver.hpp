@@ -79,12 +79,14 @@ inline bool splittable(SolverStatus status) {
 /// attempt, unless the halves do better, as for a substep); stepOnce(scene, dt) -> Result solves one
 /// (sub)step; apply(result, scene) writes a solved result into the scene. Result has solve, solved(),
 /// substeps, splitFrom, stepSeconds.
+/// `attempted` false: the whole step was not tried (SplitMemory), `first` is a placeholder; the step is taken
+/// in halves from the start and its splitFrom is Unsolved.
 template <class Scene, class Result, class StepOnce, class Apply>
-Result splitStep(const Scene& scene, double dt, int maxSplits, int looseLevels, Result first, StepOnce stepOnce,
-                 Apply apply, Clock::time_point t0) {
+Result splitStep(const Scene& scene, double dt, int maxSplits, int looseLevels, Result first, bool attempted,
+                 StepOnce stepOnce, Apply apply, Clock::time_point t0) {
   Scene work = scene;
   SolveInfo cost;  // of every attempt, the whole step's included
-  cost.accumulateCost(first.solve);
+  if (attempted) cost.accumulateCost(first.solve);
   std::vector<SolveInfo> applied;  // the substeps that make the answer, in order
   Result out;
   const auto accept = [&](Result&& r) {
@@ -125,7 +127,7 @@ Result splitStep(const Scene& scene, double dt, int maxSplits, int looseLevels, 
     return self(self, 0.5 * h, depth + 1) && self(self, 0.5 * h, depth + 1);
   };
   const bool ok = advance(advance, 0.5 * dt, 1) && advance(advance, 0.5 * dt, 1);
-  if (first.solve.status == SolverStatus::AlmostSolved && !(ok && lower(0, first.solve.residual))) {
+  if (attempted && first.solve.status == SolverStatus::AlmostSolved && !(ok && lower(0, first.solve.residual))) {
     first.solve.setCost(cost);  // the whole step stands
     first.stepSeconds = secondsSince(t0);
     return first;
@@ -142,24 +144,31 @@ Result splitStep(const Scene& scene, double dt, int maxSplits, int looseLevels, 
   total.setCost(cost);
   out.solve = total;
   out.substeps = static_cast<int>(applied.size());
-  out.splitFrom = first.solve.status;
+  out.splitFrom = attempted ? first.solve.status : SolverStatus::Unsolved;
   return out;
 }
+
+/// StepSettings::halvesAfterSplit: how many more steps start in halves, the whole step not tried, after a
+/// dynamic step that had to be taken in substeps (kept by ContactDynamics / SphereDynamics between steps).
+struct SplitMemory {
+  int halvesLeft = 0;
+};
 
 /// The whole step (ContactDynamics::step, SphereDynamics::step): stepOnce(scene) with settings.dt; if that
 /// does not converge and splitting is allowed, splitStep with settings.dt set to each substep's length (and
 /// restored afterwards). A whole step that is AlmostSolved is split likewise (StepSettings::splitAlmostSolved)
 /// and kept, with the attempt's cost, unless every substep is solved and the worst residual is lower (dynamic
 /// steps only: a static increment's dilation is nu times that increment's slip, so halves would change it).
+/// With StepSettings::halvesAfterSplit, a dynamic step that ends in substeps makes the next halvesAfterSplit
+/// steps start in halves (`memory`), the whole step not tried: a step that stalled is often followed by more
+/// (a collapse's violent phase), and their failed whole-step attempts are most of their cost.
 template <class Scene, class StepOnce, class Apply>
-auto takeStep(const Scene& scene, StepSettings& settings, ProblemExport& exporter, StepOnce stepOnce, Apply apply) {
+auto takeStep(const Scene& scene, StepSettings& settings, ProblemExport& exporter, SplitMemory& memory,
+              StepOnce stepOnce, Apply apply) {
   const auto t0 = Clock::now();
   exporter.beginStep();
-  auto first = stepOnce(scene);
-  const int looseLevels =
-      settings.mode == StepMode::Dynamic ? std::min(settings.splitAlmostSolved, settings.maxSplits) : 0;
-  const bool loose = first.solve.status == SolverStatus::AlmostSolved && looseLevels > 0;
-  if (!loose && (first.solved() || settings.maxSplits == 0 || !splittable(first.solve.status))) return first;
+  const bool dynamic = settings.mode == StepMode::Dynamic;
+  const int looseLevels = dynamic ? std::min(settings.splitAlmostSolved, settings.maxSplits) : 0;
   const double dt = settings.dt;
   struct RestoreDt {
     StepSettings& s;
@@ -170,7 +179,24 @@ auto takeStep(const Scene& scene, StepSettings& settings, ProblemExport& exporte
     settings.dt = h;
     return stepOnce(work);
   };
-  return splitStep(scene, dt, settings.maxSplits, looseLevels, std::move(first), stepOnceWith, apply, t0);
+  // Ends a step: a dynamic step split further than it started sets the memory.
+  const auto remember = [&](auto&& r, int startSubsteps) {
+    if (dynamic && settings.halvesAfterSplit > 0 && r.substeps > startSubsteps)
+      memory.halvesLeft = settings.halvesAfterSplit;
+    return std::move(r);
+  };
+  if (dynamic && memory.halvesLeft > 0 && settings.maxSplits > 0) {
+    --memory.halvesLeft;
+    return remember(splitStep(scene, dt, settings.maxSplits, looseLevels, decltype(stepOnce(scene)){}, false,
+                              stepOnceWith, apply, t0),
+                    2);
+  }
+  auto first = stepOnce(scene);
+  const bool loose = first.solve.status == SolverStatus::AlmostSolved && looseLevels > 0;
+  if (!loose && (first.solved() || settings.maxSplits == 0 || !splittable(first.solve.status))) return first;
+  return remember(splitStep(scene, dt, settings.maxSplits, looseLevels, std::move(first), true, stepOnceWith, apply,
+                            t0),
+                  1);
 }
 
 }  // namespace gcd

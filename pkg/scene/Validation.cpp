@@ -131,6 +131,8 @@ void validateSettings(const StepSettings& s) {
   if (!(s.maxSplits >= 0 && s.maxSplits <= 10)) fail(who, "maxSplits", s.maxSplits, "[0, 10]");
   if (!(s.splitAlmostSolved >= 0 && s.splitAlmostSolved <= 10))
     fail(who, "splitAlmostSolved", s.splitAlmostSolved, "[0, 10]");
+  if (!(s.halvesAfterSplit >= 0 && s.halvesAfterSplit <= 1000))
+    fail(who, "halvesAfterSplit", s.halvesAfterSplit, "[0, 1000]");
   validate(s.solver);
 }
 

@@ -159,7 +159,7 @@ TEST(StepDriver, SplitStepReportsTheAppliedSubstepsAndCountsEveryAttempt) {
   const Clocked scene;
   const Result whole = attempt(0.0, 1.0);
   const Result r = splitStep(
-      scene, 1.0, 2, 0, whole, [&](const Clocked& s, double h) { return attempt(s.t, h); },
+      scene, 1.0, 2, 0, whole, true, [&](const Clocked& s, double h) { return attempt(s.t, h); },
       [](const Result& res, Clocked& s) { s.t = res.t; }, Clock::now());
   EXPECT_EQ(r.solve.status, SolverStatus::Solved);
   EXPECT_DOUBLE_EQ(r.solve.residual, 3e-7);
@@ -182,6 +182,7 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
     settings.maxSplits = 2;
     settings.splitAlmostSolved = splitAlmostSolved;
     ProblemExport exporter;
+    SplitMemory memory;
     const auto stepOnce = [&](const Clocked& s) {
       Result r;
       r.solve.iterations = 10;
@@ -191,7 +192,8 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
       r.solve.status = residual <= 1e-6 ? SolverStatus::Solved : SolverStatus::AlmostSolved;
       return r;
     };
-    return takeStep(Clocked{}, settings, exporter, stepOnce, [](const Result& res, Clocked& s) { s.t = res.t; });
+    return takeStep(Clocked{}, settings, exporter, memory, stepOnce,
+                    [](const Result& res, Clocked& s) { s.t = res.t; });
   };
   const Result better = run(4e-7, 1);
   EXPECT_EQ(better.solve.status, SolverStatus::Solved);
@@ -222,6 +224,7 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
     settings.maxSplits = 2;
     settings.splitAlmostSolved = 2;
     ProblemExport exporter;
+    SplitMemory memory;
     const auto stepOnce = [&](const Clocked& s) {
       Result r;
       r.solve.iterations = 10;
@@ -234,7 +237,7 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
       return r;
     };
     const Result r =
-        takeStep(Clocked{}, settings, exporter, stepOnce, [](const Result& res, Clocked& s) { s.t = res.t; });
+        takeStep(Clocked{}, settings, exporter, memory, stepOnce, [](const Result& res, Clocked& s) { s.t = res.t; });
     EXPECT_EQ(r.solve.status, SolverStatus::AlmostSolved);
     EXPECT_DOUBLE_EQ(r.solve.residual, 3e-5);
     EXPECT_EQ(r.substeps, 2);
@@ -244,6 +247,64 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
   const Result increment = run(4e-7, 1, StepMode::Static);
   EXPECT_EQ(increment.solve.status, SolverStatus::AlmostSolved);
   EXPECT_EQ(increment.solve.iterations, 10);
+}
+
+// StepSettings::halvesAfterSplit on a scripted run of steps of dt = 1 (StepDriver.hpp, SplitMemory): a
+// whole step that stalls (steps 0 and 5) is taken in halves and the next two steps start in halves without a
+// whole attempt (splitFrom Unsolved); a half that stalls (step 2's first) is taken in quarters and renews the
+// count, so steps 3 and 4 start in halves too, and step 5 is tried whole again. With 0 (the default), and in the static limit, every step is tried whole.
+TEST(StepDriver, HalvesAfterSplitStartsTheNextStepsInHalves) {
+  const auto run = [](int halvesAfterSplit, StepMode mode) {
+    StepSettings settings;
+    settings.mode = mode;
+    settings.dt = 1.0;
+    settings.maxSplits = 2;
+    settings.splitAlmostSolved = 0;
+    settings.halvesAfterSplit = halvesAfterSplit;
+    ProblemExport exporter;
+    SplitMemory memory;
+    int step = 0;
+    const auto stepOnce = [&](const Clocked& s) {
+      Result r;
+      r.solve.iterations = settings.dt == 1.0 ? 30 : 10;
+      r.t = s.t + settings.dt;
+      const bool wholeStalls = settings.dt == 1.0 && (step == 0 || step == 5);
+      const bool halfStalls = settings.dt == 0.5 && step == 2 && s.t == 2.0;
+      r.solve.status = wholeStalls || halfStalls ? SolverStatus::Stalled : SolverStatus::Solved;
+      r.solve.residual = r.solve.status == SolverStatus::Solved ? 1e-7 : 1e-3;
+      return r;
+    };
+    std::vector<Result> out;
+    Clocked scene;
+    for (step = 0; step < 8; ++step) {
+      scene.t = step;
+      out.push_back(takeStep(scene, settings, exporter, memory, stepOnce,
+                             [](const Result& res, Clocked& s) { s.t = res.t; }));
+      EXPECT_EQ(out.back().solve.status, SolverStatus::Solved) << "step " << step;
+      EXPECT_DOUBLE_EQ(out.back().t, step + 1.0) << "step " << step;
+    }
+    return out;
+  };
+  const std::vector<Result> on = run(2, StepMode::Dynamic);
+  const int substeps[8] = {2, 2, 3, 2, 2, 2, 2, 2};
+  const int iterations[8] = {50, 20, 40, 20, 20, 50, 20, 20};
+  const SolverStatus from[8] = {SolverStatus::Stalled,  SolverStatus::Unsolved, SolverStatus::Unsolved,
+                                SolverStatus::Unsolved, SolverStatus::Unsolved, SolverStatus::Stalled,
+                                SolverStatus::Unsolved, SolverStatus::Unsolved};
+  for (int k = 0; k < 8; ++k) {
+    EXPECT_EQ(on[k].substeps, substeps[k]) << "step " << k;
+    EXPECT_EQ(on[k].solve.iterations, iterations[k]) << "step " << k;
+    EXPECT_EQ(on[k].splitFrom, from[k]) << "step " << k;
+  }
+  // Without it: steps 0 and 5 split, the others whole (30 iterations each).
+  for (StepMode mode : {StepMode::Dynamic, StepMode::Static}) {
+    const std::vector<Result> off = run(mode == StepMode::Dynamic ? 0 : 2, mode);
+    for (int k = 0; k < 8; ++k) {
+      const bool split = k == 0 || k == 5;
+      EXPECT_EQ(off[k].substeps, split ? 2 : 1) << "step " << k;
+      EXPECT_EQ(off[k].solve.iterations, split ? 50 : 30) << "step " << k;
+    }
+  }
 }
 
 TEST(ContactDynamics, UnconvergedSolveReportsStatusAndChangesNothing) {

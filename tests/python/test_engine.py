@@ -184,6 +184,12 @@ def test_bad_settings_are_rejected_when_set():
         e.threads = -1
     e.threads = 2
     assert e.threads == 2
+    assert e.halvesAfterSplit == 0
+    with pytest.raises(ValueError, match=r"halvesAfterSplit = -1 is outside its allowed range \[0, 1000\]"):
+        e.halvesAfterSplit = -1
+    assert e.pairSearch == "auto" and e.reuseOrdering is False
+    with pytest.raises(ValueError, match="pairSearch = 'octree' is outside its allowed values"):
+        e.pairSearch = "octree"
 
 
 def test_unconverged_step_raises_and_moves_nothing(O):
