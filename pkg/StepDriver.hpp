@@ -186,8 +186,10 @@ auto takeStep(const Scene& scene, StepSettings& settings, ProblemExport& exporte
     return std::move(r);
   };
   if (dynamic && memory.halvesLeft > 0 && settings.maxSplits > 0) {
+    // As many levels of splitting below the halves as below a whole step: without the extra level the
+    // 25-step Coulomb column ended a fifth of its steps almost solved (N = 2, 3), with it none (N = 3).
     --memory.halvesLeft;
-    return remember(splitStep(scene, dt, settings.maxSplits, looseLevels, decltype(stepOnce(scene)){}, false,
+    return remember(splitStep(scene, dt, settings.maxSplits + 1, looseLevels + 1, decltype(stepOnce(scene)){}, false,
                               stepOnceWith, apply, t0),
                     2);
   }

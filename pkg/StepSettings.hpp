@@ -78,9 +78,10 @@ struct StepSettings {
   /// refine it. 0: accept AlmostSolved steps as they are. Range [0, 10].
   int splitAlmostSolved = 3;
   /// Dynamic steps: after a step that had to be taken in substeps, this many following steps start in
-  /// halves, the whole step not tried (StepDriver.hpp, SplitMemory); a half that fails is split further as
-  /// usual, and a step split further than it started renews the count. The steps are then the same rule at
-  /// half the time step. 0 (the default): every step first tried whole. Range [0, 1000].
+  /// halves, the whole step not tried (StepDriver.hpp, SplitMemory); a half that fails is split further, with
+  /// as many levels below it (maxSplits, splitAlmostSolved) as a whole step has, and a step split further
+  /// than it started renews the count. The steps are then the same rule at half the time step. 0 (the
+  /// default): every step first tried whole. Range [0, 1000].
   int halvesAfterSplit = 0;
 };
 

@@ -250,9 +250,11 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
 }
 
 // StepSettings::halvesAfterSplit on a scripted run of steps of dt = 1 (StepDriver.hpp, SplitMemory): a
-// whole step that stalls (steps 0 and 5) is taken in halves and the next two steps start in halves without a
-// whole attempt (splitFrom Unsolved); a half that stalls (step 2's first) is taken in quarters and renews the
-// count, so steps 3 and 4 start in halves too, and step 5 is tried whole again. With 0 (the default), and in the static limit, every step is tried whole.
+// whole step that stalls (step 0) is taken in halves and the next two steps start in halves without a whole
+// attempt (splitFrom Unsolved); a half that stalls (the first of steps 2 and 3) is taken in quarters and
+// renews the count, and a quarter that stalls (step 3's first) in eighths - the level below maxSplits = 2 a
+// step started in halves still has; from step 6 whole steps again. With 0 (the default), and in the static
+// limit, every step is tried whole: steps 0 and 5 (whose whole step stalls) split, the others not.
 TEST(StepDriver, HalvesAfterSplitStartsTheNextStepsInHalves) {
   const auto run = [](int halvesAfterSplit, StepMode mode) {
     StepSettings settings;
@@ -268,10 +270,12 @@ TEST(StepDriver, HalvesAfterSplitStartsTheNextStepsInHalves) {
       Result r;
       r.solve.iterations = settings.dt == 1.0 ? 30 : 10;
       r.t = s.t + settings.dt;
-      const bool wholeStalls = settings.dt == 1.0 && (step == 0 || step == 5);
-      const bool halfStalls = settings.dt == 0.5 && step == 2 && s.t == 2.0;
-      r.solve.status = wholeStalls || halfStalls ? SolverStatus::Stalled : SolverStatus::Solved;
-      r.solve.residual = r.solve.status == SolverStatus::Solved ? 1e-7 : 1e-3;
+      const bool first = s.t == step;
+      const bool stalls = (settings.dt == 1.0 && (step == 0 || step == 5)) ||
+                          (settings.dt == 0.5 && (step == 2 || step == 3) && first) ||
+                          (settings.dt == 0.25 && step == 3 && first);
+      r.solve.status = stalls ? SolverStatus::Stalled : SolverStatus::Solved;
+      r.solve.residual = stalls ? 1e-3 : 1e-7;
       return r;
     };
     std::vector<Result> out;
@@ -286,17 +290,16 @@ TEST(StepDriver, HalvesAfterSplitStartsTheNextStepsInHalves) {
     return out;
   };
   const std::vector<Result> on = run(2, StepMode::Dynamic);
-  const int substeps[8] = {2, 2, 3, 2, 2, 2, 2, 2};
-  const int iterations[8] = {50, 20, 40, 20, 20, 50, 20, 20};
+  const int substeps[8] = {2, 2, 3, 4, 2, 2, 1, 1};
+  const int iterations[8] = {50, 20, 40, 60, 20, 20, 30, 30};
   const SolverStatus from[8] = {SolverStatus::Stalled,  SolverStatus::Unsolved, SolverStatus::Unsolved,
-                                SolverStatus::Unsolved, SolverStatus::Unsolved, SolverStatus::Stalled,
-                                SolverStatus::Unsolved, SolverStatus::Unsolved};
+                                SolverStatus::Unsolved, SolverStatus::Unsolved, SolverStatus::Unsolved,
+                                SolverStatus::Solved,   SolverStatus::Solved};
   for (int k = 0; k < 8; ++k) {
     EXPECT_EQ(on[k].substeps, substeps[k]) << "step " << k;
     EXPECT_EQ(on[k].solve.iterations, iterations[k]) << "step " << k;
     EXPECT_EQ(on[k].splitFrom, from[k]) << "step " << k;
   }
-  // Without it: steps 0 and 5 split, the others whole (30 iterations each).
   for (StepMode mode : {StepMode::Dynamic, StepMode::Static}) {
     const std::vector<Result> off = run(mode == StepMode::Dynamic ? 0 : 2, mode);
     for (int k = 0; k < 8; ++k) {
