@@ -1,5 +1,6 @@
 // The potential-contact set holds every pair that brute force finds within the gap criterion.
 #include "TestScenes.hpp"
+#include "contact/PairChecks.hpp"
 
 #include "assembly/StepAssembler.hpp"
 #include "contact/MissedContacts.hpp"
@@ -14,14 +15,6 @@
 namespace gcd::test {
 namespace {
 
-using Key = std::tuple<int, int, int>;  // (i, j, wall)
-
-std::set<Key> keys(const std::vector<PotentialContact>& cs) {
-  std::set<Key> out;
-  for (const PotentialContact& c : cs) out.emplace(c.i, c.j, c.wall);
-  return out;
-}
-
 // Every pair search (PairSearch) finds the brute-force set, each pair once with its geometry; the grid and
 // the triangulation return the same list, in the same order, bit for bit. `gridTaken`: whether the default
 // search (Auto) is expected to take the grid.
@@ -29,7 +22,6 @@ void expectSameAsBruteForce(const Scene& scene, const StepSettings& s, Triangula
   ReachInput reach = stepReach(scene, s);
   std::vector<PotentialContact> brute;
   findPotentialContactsBruteForce(scene, reach, brute);
-  const std::set<Key> b = keys(brute);
   std::vector<PotentialContact> bySearch[3];
   for (PairSearch search : {PairSearch::Triangulation, PairSearch::Grid, PairSearch::Auto}) {
     SCOPED_TRACE(static_cast<int>(search));
@@ -43,28 +35,10 @@ void expectSameAsBruteForce(const Scene& scene, const StepSettings& s, Triangula
     if (search == PairSearch::Triangulation) {
       EXPECT_GE(finder.nonEdgePairs(), 0);
     }
-    const std::set<Key> a = keys(found);
-    EXPECT_EQ(a.size(), found.size()) << "duplicates";
-    for (const Key& k : b)
-      EXPECT_TRUE(a.count(k)) << "missed pair (" << std::get<0>(k) << ", " << std::get<1>(k) << ", wall "
-                              << std::get<2>(k) << ")";
-    for (const Key& k : a) EXPECT_TRUE(b.count(k)) << "pair outside the criterion";
-    for (size_t c = 0; c < found.size(); ++c) {
-      const PotentialContact& p = found[c];
-      if (p.wall >= 0) continue;
-      const Vec2 d = scene.discs[p.j].pos - scene.discs[p.i].pos;
-      EXPECT_NEAR(p.gap, d.norm() - scene.discs[p.i].radius - scene.discs[p.j].radius, 1e-12);
-      EXPECT_NEAR((p.normal - d.normalized()).norm(), 0.0, 1e-12);
-    }
+    expectSamePairs(found, brute, scene.discs);
   }
-  const auto& tri = bySearch[static_cast<int>(PairSearch::Triangulation)];
-  const auto& grid = bySearch[static_cast<int>(PairSearch::Grid)];
-  ASSERT_EQ(tri.size(), grid.size());
-  for (size_t c = 0; c < tri.size(); ++c) {
-    EXPECT_TRUE(tri[c].i == grid[c].i && tri[c].j == grid[c].j && tri[c].wall == grid[c].wall) << c;
-    EXPECT_EQ(tri[c].gap, grid[c].gap);
-    EXPECT_EQ(tri[c].normal, grid[c].normal);
-  }
+  expectIdenticalLists(bySearch[static_cast<int>(PairSearch::Triangulation)],
+                       bySearch[static_cast<int>(PairSearch::Grid)]);
 }
 
 TEST(PotentialContacts, DensePackingMatchesBruteForce) {

@@ -2,6 +2,7 @@
 // other: dense deposits, a fast dilute gas (pairs far beyond triangulation edges), coplanar centres, tiny
 // scenes.
 #include "SphereTestScenes.hpp"
+#include "contact/PairChecks.hpp"
 
 #include "assembly/SphereAssembler.hpp"
 #include "contact/SphereContacts.hpp"
@@ -16,14 +17,6 @@
 namespace gcd::test {
 namespace {
 
-using Key = std::tuple<int, int, int>;  // (i, j, wall)
-
-std::set<Key> keys(const std::vector<SphereContact>& cs) {
-  std::set<Key> out;
-  for (const SphereContact& c : cs) out.emplace(c.i, c.j, c.wall);
-  return out;
-}
-
 // Every pair search (PairSearch) finds the brute-force set, each pair once with its geometry; the grid and
 // the triangulation return the same list, in the same order, bit for bit.
 struct Searched {
@@ -35,7 +28,6 @@ Searched expectSameAsBruteForce(const SphereScene& scene, const StepSettings& s,
   SphereReach reach = sphereStepReach(scene, s);
   std::vector<SphereContact> brute;
   findSphereContactsBruteForce(scene, reach, brute);
-  const std::set<Key> b = keys(brute);
   std::vector<SphereContact> bySearch[3];
   Searched out{0, false};
   for (PairSearch search : {PairSearch::Triangulation, PairSearch::Grid, PairSearch::Auto}) {
@@ -46,28 +38,11 @@ Searched expectSameAsBruteForce(const SphereScene& scene, const StepSettings& s,
     finder.find(scene, reach, kind, found);
     if (search == PairSearch::Triangulation) out.nonEdgePairs = finder.nonEdgePairs();
     if (search == PairSearch::Auto) out.autoGrid = finder.nonEdgePairs() < 0;
-    const std::set<Key> a = keys(found);
-    EXPECT_EQ(a.size(), found.size()) << "duplicates";
-    for (const Key& k : b)
-      EXPECT_TRUE(a.count(k)) << "missed pair (" << std::get<0>(k) << ", " << std::get<1>(k) << ", wall "
-                              << std::get<2>(k) << ")";
-    for (const Key& k : a) EXPECT_TRUE(b.count(k)) << "pair outside the criterion";
-    for (const SphereContact& p : found) {
-      if (p.wall >= 0) continue;
-      const Vec3 d = scene.spheres[p.j].pos - scene.spheres[p.i].pos;
-      EXPECT_NEAR(p.gap, d.norm() - scene.spheres[p.i].radius - scene.spheres[p.j].radius, 1e-12);
-      EXPECT_NEAR((p.normal - d.normalized()).norm(), 0.0, 1e-12);
-    }
+    expectSamePairs(found, brute, scene.spheres);
   }
   EXPECT_GE(out.nonEdgePairs, 0);
-  const auto& tri = bySearch[static_cast<int>(PairSearch::Triangulation)];
-  const auto& grid = bySearch[static_cast<int>(PairSearch::Grid)];
-  EXPECT_EQ(tri.size(), grid.size());
-  for (size_t c = 0; c < std::min(tri.size(), grid.size()); ++c) {
-    EXPECT_TRUE(tri[c].i == grid[c].i && tri[c].j == grid[c].j && tri[c].wall == grid[c].wall) << c;
-    EXPECT_EQ(tri[c].gap, grid[c].gap);
-    EXPECT_EQ(tri[c].normal, grid[c].normal);
-  }
+  expectIdenticalLists(bySearch[static_cast<int>(PairSearch::Triangulation)],
+                       bySearch[static_cast<int>(PairSearch::Grid)]);
   return out;
 }
 
