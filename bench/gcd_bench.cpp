@@ -78,6 +78,15 @@ Options parse(int argc, char** argv) {
       }
       return argv[++a];
     };
+    // The next argument as an integer in [lo, hi], or exit naming the range.
+    const auto integer = [&](const char* option, int lo, int hi) {
+      const int v = std::atoi(value().c_str());
+      if (v < lo || v > hi) {
+        std::fprintf(stderr, "gcd-bench: %s must be %d to %d\n", option, lo, hi);
+        std::exit(2);
+      }
+      return v;
+    };
     // `field` = the value of the option's table named by the next argument, or exit naming the choices.
     const auto choose = [&](const char* option, const auto& table, auto& field) {
       const auto v = gcd::bench::parseChoice(table, value());
@@ -113,21 +122,13 @@ Options parse(int argc, char** argv) {
     } else if (arg == "--ordering") {
       choose("--ordering", gcd::bench::kOrderings, o.ordering);
     } else if (arg == "--centrality-correctors") {
-      o.centralityCorrectors = std::atoi(value().c_str());
-      if (o.centralityCorrectors < 0 || o.centralityCorrectors > 10) {
-        std::fprintf(stderr, "gcd-bench: --centrality-correctors must be 0 to 10\n");
-        std::exit(2);
-      }
+      o.centralityCorrectors = integer("--centrality-correctors", 0, 10);
     } else if (arg == "--pair-search") {
       choose("--pair-search", gcd::bench::kPairSearches, o.pairSearch);
     } else if (arg == "--reuse-ordering") {
       o.reuseOrdering = true;
     } else if (arg == "--threads") {
-      o.threads = std::atoi(value().c_str());
-      if (o.threads < 0 || o.threads > 64) {
-        std::fprintf(stderr, "gcd-bench: --threads must be 0 to 64\n");
-        std::exit(2);
-      }
+      o.threads = integer("--threads", 0, 64);
     } else if (arg == "--cholesky") {
       choose("--cholesky", gcd::bench::kConicCholeskys, o.cholesky);
     } else if (arg == "--lu") {

@@ -414,8 +414,8 @@ void YadeStepper::writeDiscs(double dt) {
     setAttr(ref.state, names().pos, bp::object(Vector3(o.pos.x(), o.pos.y(), ref.z)));
     setAttr(ref.state, names().vel, bp::object(Vector3(o.vel.x(), o.vel.y(), ref.velZ)));
     setAttr(ref.state, names().angVel, bp::object(Vector3(ref.angVel.x(), ref.angVel.y(), o.angVel)));
-    bp::setattr(ref.state, "ori",
-                bp::object(Quaternion(Eigen::AngleAxisd(dphi, Vector3::UnitZ()) * ref.ori).normalized()));
+    setAttr(ref.state, names().ori,
+            bp::object(Quaternion(Eigen::AngleAxisd(dphi, Vector3::UnitZ()) * ref.ori).normalized()));
   }
   for (size_t w = 0; w < wallBodies_.size(); ++w) {
     const BodyRef& ref = wallBodies_[w];
