@@ -15,6 +15,10 @@
 //   --pair-search auto|triangulation|grid: the search of potential grain pairs (ContactSettings::pairSearch)
 //   --reuse-ordering: with --steps K, a later step whose pattern changed is analysed on the earlier step's
 //                fill-reducing ordering (SolverSettings::reuseOrdering; by default a new ordering)
+//   --warm-up: before the timed step(s), one step of another deposit of the same size (seed + 1) with the same
+//                engine, discarded: the timed step then finds the process's memory and the engine's buffers
+//                as a step in the middle of a run does (its pattern new, so analysed afresh), where the first
+//                step of a process also pays for touching its memory the first time (page_faults)
 //   --threads N: threads of gcd's own factorisations (SolverSettings::threads; 0, the default, follows
 //                OpenMP's thread count; the JSON prints the threads taken)
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
@@ -58,6 +62,7 @@ struct Options {
   int centralityCorrectors = gcd::SolverSettings{}.centralityCorrectors;
   gcd::TriangulationKind triangulation = gcd::TriangulationKind::Regular;
   int steps = 1;
+  bool warmUp = false;
   unsigned long seed = 7;
   double dilation = -1.0;
   double tangentialCompliance = gcd::StepSettings{}.tangentialCompliance;
@@ -125,6 +130,8 @@ Options parse(int argc, char** argv) {
       o.centralityCorrectors = integer("--centrality-correctors", 0, 10);
     } else if (arg == "--pair-search") {
       choose("--pair-search", gcd::bench::kPairSearches, o.pairSearch);
+    } else if (arg == "--warm-up") {
+      o.warmUp = true;
     } else if (arg == "--reuse-ordering") {
       o.reuseOrdering = true;
     } else if (arg == "--threads") {
@@ -143,7 +150,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--centrality-correctors K] [--pair-search auto|triangulation|grid] [--reuse-ordering] [--threads N]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--centrality-correctors K] [--pair-search auto|triangulation|grid] [--reuse-ordering] [--warm-up] [--threads N]\n");
       std::exit(2);
     }
   }
@@ -182,6 +189,13 @@ std::string jsonNumber(double v) {
   return buf;
 }
 
+// Minor page faults of the process so far (the first touch of each page of newly mapped memory).
+long minorFaults() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_minflt;
+}
+
 double peakRssMb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -191,7 +205,7 @@ double peakRssMb() {
 // The JSON line of one size (2D StepResult or 3D SphereStepResult).
 template <class Result>
 void print(int n, const Options& opt, const Result& r, const Check& kkt, double porosity, double prepSeconds,
-           double dt) {
+           double dt, long pageFaults) {
   const double perFactor = r.solve.factorizations ? r.solve.factorizationSeconds / r.solve.factorizations : 0;
   std::printf(
       "{\"particles\": %d, \"dimension\": %d, \"active_contacts\": %d, \"potential_contacts\": %d, "
@@ -203,7 +217,8 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"rolling_resistance\": %g, "
       "\"flow_rule_residual\": %.3e, \"linear_solves\": %d, \"substitution_seconds\": %.6f, "
       "\"iterations\": %d, \"peak_rss_mb\": %.1f, \"kkt_equilibrium\": %s, \"kkt_cone\": %s, "
-      "\"kkt_penetration\": %s, \"kkt_complementarity\": %s, \"substeps\": %d, \"added_contacts\": %d, \"ordering_kept\": %s, \"pair_search\": \"%s\"}\n",
+      "\"kkt_penetration\": %s, \"kkt_complementarity\": %s, \"substeps\": %d, \"added_contacts\": %d, \"ordering_kept\": %s, \"pair_search\": \"%s\", "
+      "\"warm_up\": %s, \"page_faults\": %ld}\n",
       n, opt.dimension, r.activeContacts, r.potentialContacts, r.solve.iterations, r.stepSeconds,
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
       r.solve.analyseSeconds, r.solve.factorizationSeconds, r.solve.solveSeconds, r.solve.factorNnz,
@@ -215,7 +230,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), jsonNumber(kkt.equilibrium).c_str(),
       jsonNumber(kkt.cone).c_str(), jsonNumber(kkt.penetration).c_str(), jsonNumber(kkt.complementarity).c_str(),
       r.substeps, r.addedContacts, r.solve.orderingKept ? "true" : "false",
-      gcd::bench::choiceName(gcd::bench::kPairSearches, opt.pairSearch));
+      gcd::bench::choiceName(gcd::bench::kPairSearches, opt.pairSearch), opt.warmUp ? "true" : "false", pageFaults);
   std::fflush(stdout);
 }
 
@@ -239,10 +254,26 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   return settings;
 }
 
-// opt.steps steps; the last one is returned without being applied, so that it can be checked against the
-// scene it started from.
+std::vector<gcd::Disc>& grains(gcd::Scene& scene) { return scene.discs; }
+std::vector<gcd::Sphere>& grains(gcd::SphereScene& scene) { return scene.spheres; }
+
+// The scene with rolling resistance eta on every grain and wall.
+template <class Scene>
+Scene withRollingResistance(Scene scene, double eta) {
+  for (auto& grain : grains(scene)) grain.rollingResistance = eta;
+  for (auto& wall : scene.walls) wall.rollingResistance = eta;
+  return scene;
+}
+
+// opt.steps steps (after the warm-up step of `warm`, with opt.warmUp); the last one is returned without being
+// applied, so that it can be checked against the scene it started from. pageFaults: those of the timed steps.
 template <class Dynamics, class Scene>
-auto runSteps(const Options& opt, int n, Dynamics& dynamics, Scene& scene) {
+auto runSteps(const Options& opt, int n, Dynamics& dynamics, Scene& scene, const Scene& warm, long& pageFaults) {
+  if (opt.warmUp) {
+    dynamics.setExport("", "");
+    dynamics.step(warm);
+  }
+  const long faults = minorFaults();
   decltype(dynamics.step(scene)) r;
   for (int k = 0; k < opt.steps; ++k) {
     const std::string stem = "bench-" + std::to_string(n) + (opt.steps > 1 ? "-step" + std::to_string(k) : "");
@@ -251,6 +282,7 @@ auto runSteps(const Options& opt, int n, Dynamics& dynamics, Scene& scene) {
     if (!r.solved() || k + 1 == opt.steps) break;
     Dynamics::apply(r, scene);
   }
+  pageFaults = minorFaults() - faults;
   return r;
 }
 
@@ -265,18 +297,22 @@ void benchmark(const Options& opt) {
       spec.rMin = 0.5;  // d_max / d_min = 2.3
       spec.width = spec.depth = 1.67 * std::cbrt(static_cast<double>(n));  // about as high as wide
       spec.frictionAngle = std::atan(0.5);
-      spec.seed = opt.seed;
-      gcd::SphereScene scene = gcd::depositedSphereBox(spec);
-      for (gcd::Sphere& s : scene.spheres) s.rollingResistance = opt.rollingResistance;
-      for (gcd::Plane& w : scene.walls) w.rollingResistance = opt.rollingResistance;
+      auto deposit = [&](unsigned long seed) {
+        spec.seed = seed;
+        return withRollingResistance(gcd::depositedSphereBox(spec), opt.rollingResistance);
+      };
+      gcd::SphereScene scene = deposit(opt.seed);
       const double prepSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
+      const gcd::SphereScene warm = opt.warmUp ? deposit(opt.seed + 1) : gcd::SphereScene{};
       double h = 0.0;
       for (const gcd::Sphere& s : scene.spheres) h = std::max(h, s.pos.z() + s.radius);
       const gcd::StepSettings settings = benchSettings(opt, h, gcd::Vec3(0, 0, -1));
       gcd::SphereDynamics dynamics(settings);
-      const gcd::SphereStepResult r = runSteps(opt, n, dynamics, scene);
+      long faults = 0;
+      const gcd::SphereStepResult r = runSteps(opt, n, dynamics, scene, warm, faults);
       const Check kkt = check(gcd::checkSphereKkt(scene, settings, r), r, opt.dilation < 0);
-      print(n, opt, r, kkt, gcd::spherePorosity(scene.spheres, spec.width, spec.depth, 0.8 * h), prepSeconds, settings.dt);
+      print(n, opt, r, kkt, gcd::spherePorosity(scene.spheres, spec.width, spec.depth, 0.8 * h), prepSeconds, settings.dt,
+            faults);
       continue;
     }
     gcd::DepositionSpec spec;
@@ -285,18 +321,21 @@ void benchmark(const Options& opt) {
     spec.rMin = 0.5;  // d_max / d_min = 2.3
     spec.width = std::sqrt(2.6 * n);
     spec.frictionAngle = std::atan(0.5);
-    spec.seed = opt.seed;
-    gcd::Scene scene = gcd::depositedBox(spec);
-    for (gcd::Disc& d : scene.discs) d.rollingResistance = opt.rollingResistance;
-    for (gcd::Wall& w : scene.walls) w.rollingResistance = opt.rollingResistance;
+    auto deposit = [&](unsigned long seed) {
+      spec.seed = seed;
+      return withRollingResistance(gcd::depositedBox(spec), opt.rollingResistance);
+    };
+    gcd::Scene scene = deposit(opt.seed);
     const double prepSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
+    const gcd::Scene warm = opt.warmUp ? deposit(opt.seed + 1) : gcd::Scene{};
     double h = 0.0;
     for (const gcd::Disc& d : scene.discs) h = std::max(h, d.pos.y() + d.radius);
     const gcd::StepSettings settings = benchSettings(opt, h, gcd::Vec3(0, -1, 0));
     gcd::ContactDynamics dynamics(settings);
-    const gcd::StepResult r = runSteps(opt, n, dynamics, scene);
+    long faults = 0;
+    const gcd::StepResult r = runSteps(opt, n, dynamics, scene, warm, faults);
     const Check kkt = check(gcd::checkKkt(scene, settings, r), r, opt.dilation < 0);
-    print(n, opt, r, kkt, gcd::porosity(scene.discs, spec.width, 0.8 * h), prepSeconds, settings.dt);
+    print(n, opt, r, kkt, gcd::porosity(scene.discs, spec.width, 0.8 * h), prepSeconds, settings.dt, faults);
   }
 }
 

@@ -50,6 +50,18 @@ int openblas_get_num_threads() __attribute__((weak));
 namespace gcd {
 namespace {
 
+// v = n zeros in the storage v has when it fits, else in new storage a quarter larger than n. From step to
+// step a contact pattern's factor changes size by a few per cent; storage mapped afresh costs a page fault
+// per 4 kB page at its first touch (≈ 8 µs each on this project's virtual machine: 0.13 s for the 65 MB
+// factor of 26,000 discs), where zeroing storage already touched costs a few milliseconds.
+void assignKeepingStorage(std::vector<double>& v, size_t n) {
+  if (n > v.capacity()) {
+    std::vector<double>().swap(v);  // the old storage freed first
+    v.reserve(n + n / 4);
+  }
+  v.assign(n, 0.0);
+}
+
 constexpr double kPivotFloor = 1e-12;  // relative to the largest entry of the pivot's column in the front
 constexpr int kPanel = 32;             // columns per panel of a front's partial factorisation
 constexpr double kParallelFlops = 2e7;  // factorisation work below which one thread takes it all
@@ -271,7 +283,7 @@ class Multifrontal final : public LinearSolver {
       luStart_[J + 1] = luStart_[J] + static_cast<long>(nr) * nc + (symmetric_ ? 0L : static_cast<long>(nc) * (nr - nc));
       maxRows = std::max(maxRows, nr);
     }
-    lu_.assign(static_cast<size_t>(luStart_[ns]), 0.0);
+    assignKeepingStorage(lu_, static_cast<size_t>(luStart_[ns]));
     maxRows_ = maxRows;
     t_.resize(n_);
 
@@ -303,7 +315,7 @@ class Multifrontal final : public LinearSolver {
     planUpdates();
     const int buffers = parallel_ ? 2 : 1;
     for (int b = 0; b < 2; ++b) {
-      front_[b].assign(b < buffers ? static_cast<size_t>(maxRows_) * maxRows_ : 0, 0.0);
+      assignKeepingStorage(front_[b], b < buffers ? static_cast<size_t>(maxRows_) * maxRows_ : 0);
       work_[b].assign(b < buffers ? maxRows_ : 0, 0.0);
       topSum_[b].assign(parallel_ ? n_ : 0, 0.0);
     }
@@ -417,7 +429,7 @@ class Multifrontal final : public LinearSolver {
       }
       base = most;
     }
-    updates_.assign(static_cast<size_t>(std::max(base, 1L)), 0.0);
+    assignKeepingStorage(updates_, static_cast<size_t>(std::max(base, 1L)));
   }
 
   long updateRows(int J) const { return (pi_[J + 1] - pi_[J]) - (super_[J + 1] - super_[J]); }
