@@ -15,10 +15,12 @@
 //   --pair-search auto|triangulation|grid: the search of potential grain pairs (ContactSettings::pairSearch)
 //   --reuse-ordering: with --steps K, a later step whose pattern changed is analysed on the earlier step's
 //                fill-reducing ordering (SolverSettings::reuseOrdering; by default a new ordering)
-//   --warm-up: before the timed step(s), one step of another deposit of the same size (seed + 1) with the same
-//                engine, discarded: the timed step then finds the process's memory and the engine's buffers
-//                as a step in the middle of a run does (its pattern new, so analysed afresh), where the first
-//                step of a process also pays for touching its memory the first time (page_faults)
+//   --warm-up: before the timed step(s), steps of another deposit of the same size (seed + 1) with the same
+//                engine, discarded, for at least kWarmUpSeconds: the timed step then finds the process, its
+//                memory and the engine's buffers as a step in the middle of a run does (its pattern new, so
+//                analysed afresh). The first step of a process also pays for touching its memory for the first
+//                time (page_faults), and for its first 0.1 s OpenBLAS's idle worker threads spin on the other
+//                core (OpenBLAS's thread timeout, 2^28 cycles) beside gcd's second thread.
 //   --threads N: threads of gcd's own factorisations (SolverSettings::threads; 0, the default, follows
 //                OpenMP's thread count; the JSON prints the threads taken)
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
@@ -265,13 +267,19 @@ Scene withRollingResistance(Scene scene, double eta) {
   return scene;
 }
 
-// opt.steps steps (after the warm-up step of `warm`, with opt.warmUp); the last one is returned without being
+// Wall time the warm-up steps take at least (--warm-up).
+constexpr double kWarmUpSeconds = 0.5;
+
+// opt.steps steps (after the warm-up steps of `warm`, with opt.warmUp); the last one is returned without being
 // applied, so that it can be checked against the scene it started from. pageFaults: those of the timed steps.
 template <class Dynamics, class Scene>
 auto runSteps(const Options& opt, int n, Dynamics& dynamics, Scene& scene, const Scene& warm, long& pageFaults) {
   if (opt.warmUp) {
     dynamics.setExport("", "");
-    dynamics.step(warm);
+    const auto t0 = std::chrono::steady_clock::now();
+    do {
+      dynamics.step(warm);
+    } while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < kWarmUpSeconds);
   }
   const long faults = minorFaults();
   decltype(dynamics.step(scene)) r;
