@@ -36,10 +36,6 @@ void dgemm_(const char* transa, const char* transb, const int* m, const int* n, 
             const int* ldc);
 void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
             const double* alpha, const double* a, const int* lda, double* b, const int* ldb);
-void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n, const double* a, const int* lda,
-            double* x, const int* incx);
-void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a, const int* lda,
-            const double* x, const int* incx, const double* beta, double* y, const int* incy);
 void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha, const double* a,
             const int* lda, const double* beta, double* c, const int* ldc);
 // OpenBLAS's thread count, when the BLAS is OpenBLAS (weak: absent from other BLAS).
@@ -67,7 +63,7 @@ constexpr int kPanel = 32;             // columns per panel of a front's partial
 constexpr double kParallelFlops = 2e7;  // factorisation work below which one thread takes it all
 constexpr int kSplitDepth = 8;          // subtrees split at most this often to balance the two threads
 
-// OpenBLAS's own threads kept out for the duration of a factorisation or a solve: this code makes many small
+// OpenBLAS's own threads kept out for the duration of a factorisation: this code makes many small
 // BLAS calls, which a threaded BLAS slows down, and runs its own two threads (measured on the stored
 // 26,000-disc step with OpenBLAS at two threads: 19 s per solve with gcd's two threads against 3.3 s with
 // OpenBLAS held to one; 5.6 against 4.0 s with one thread of gcd's).
@@ -91,6 +87,7 @@ class SerialBlas {
 
 using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
 using MatrixMap = Eigen::Map<Matrix>;
+using ColumnBlock = Eigen::Map<const Matrix, 0, Eigen::OuterStride<>>;  // column-major, leading dimension given
 
 class Multifrontal final : public LinearSolver {
  public:
@@ -150,7 +147,6 @@ class Multifrontal final : public LinearSolver {
       fallback_->solve(b, x);
       return;
     }
-    const SerialBlas serial;
     for (int k = 0; k < n_; ++k) t_[k] = b[perm_[k]];
     if (!parallel_) {
       forwardPhase(0, 0, false);
@@ -185,17 +181,22 @@ class Multifrontal final : public LinearSolver {
     for (auto J = nodes.rbegin(); J != nodes.rend(); ++J) backward(*J, work_[buffer].data());
   }
 
+  // The substitutions go through Eigen rather than the BLAS: a supernode's triangular solve and product are
+  // small, memory-bound level-2 operations, and OpenBLAS's dtrsv takes a lock and a buffer at every call
+  // (measured, interleaved, warm steps: 26,000 discs 0.63 -> 0.47 s for 80 solves, 1,500 discs 6.6 -> 5.4 ms).
+
   // Forward substitution with supernode J's columns (unit diagonal for the LU); its rows below receive
   // L21 x_J, into topSum instead of t_ for the top's rows when topSum is given (a subtree's thread).
   void forward(int J, double* work, double* topSum) {
-    const int inc = 1;
-    const double one = 1.0, zero = 0.0;
     const int k0 = super_[J], nc = super_[J + 1] - k0, nr = pi_[J + 1] - pi_[J], m = nr - nc;
-    const double* L = &lu_[luStart_[J]];
-    double* xc = &t_[k0];
-    dtrsv_("L", "N", symmetric_ ? "N" : "U", &nc, L, &nr, xc, &inc);
+    const ColumnBlock F(&lu_[luStart_[J]], nr, nc, Eigen::OuterStride<>(nr));  // [L11; L21]
+    Eigen::Map<Eigen::VectorXd> xc(&t_[k0], nc);
+    if (symmetric_)
+      F.topRows(nc).triangularView<Eigen::Lower>().solveInPlace(xc);
+    else
+      F.topRows(nc).triangularView<Eigen::UnitLower>().solveInPlace(xc);
     if (m == 0) return;
-    dgemv_("N", &m, &nc, &one, L + nc, &nr, xc, &inc, &zero, work, &inc);
+    Eigen::Map<Eigen::VectorXd>(work, m).noalias() = F.bottomRows(m) * xc;
     const int* rows = &s_[pi_[J] + nc];
     if (topSum == nullptr) {
       for (int i = 0; i < m; ++i) t_[rows[i]] -= work[i];
@@ -211,23 +212,23 @@ class Multifrontal final : public LinearSolver {
 
   // Back substitution with supernode J: U (L' for the Cholesky).
   void backward(int J, double* work) {
-    const int inc = 1;
-    const double one = 1.0, minusOne = -1.0;
     const int k0 = super_[J], nc = super_[J + 1] - k0, nr = pi_[J + 1] - pi_[J], m = nr - nc;
     const double* L = &lu_[luStart_[J]];
-    double* xc = &t_[k0];
+    const ColumnBlock F(L, nr, nc, Eigen::OuterStride<>(nr));  // [L11; L21], U11 in the LU's upper triangle
+    Eigen::Map<Eigen::VectorXd> xc(&t_[k0], nc);
     if (m > 0) {
       const int* rows = &s_[pi_[J] + nc];
       for (int i = 0; i < m; ++i) work[i] = t_[rows[i]];
+      const Eigen::Map<const Eigen::VectorXd> w(work, m);
       if (symmetric_)
-        dgemv_("T", &m, &nc, &minusOne, L + nc, &nr, work, &inc, &one, xc, &inc);
+        xc.noalias() -= F.bottomRows(m).transpose() * w;
       else
-        dgemv_("N", &nc, &m, &minusOne, L + static_cast<long>(nr) * nc, &nc, work, &inc, &one, xc, &inc);
+        xc.noalias() -= Eigen::Map<const Matrix>(L + static_cast<long>(nr) * nc, nc, m) * w;  // U12
     }
     if (symmetric_)
-      dtrsv_("L", "T", "N", &nc, L, &nr, xc, &inc);
+      F.topRows(nc).triangularView<Eigen::Lower>().transpose().solveInPlace(xc);
     else
-      dtrsv_("U", "N", "N", &nc, L, &nr, xc, &inc);
+      F.topRows(nc).triangularView<Eigen::Upper>().solveInPlace(xc);
   }
 
   // CHOLMOD's supernodal analysis of the upper triangle of the (symmetric) pattern.
