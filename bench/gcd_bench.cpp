@@ -191,18 +191,16 @@ std::string jsonNumber(double v) {
   return buf;
 }
 
-// Minor page faults of the process so far (the first touch of each page of newly mapped memory).
-long minorFaults() {
+rusage selfUsage() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return u.ru_minflt;
+  return u;
 }
 
-double peakRssMb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;  // kB on Linux
-}
+// Minor page faults of the process so far (the first touch of each page of newly mapped memory).
+long minorFaults() { return selfUsage().ru_minflt; }
+
+double peakRssMb() { return selfUsage().ru_maxrss / 1024.0; }  // kB on Linux
 
 // The JSON line of one size (2D StepResult or 3D SphereStepResult).
 template <class Result>
