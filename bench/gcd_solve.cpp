@@ -3,13 +3,15 @@
 // stalled, solves, substitution_seconds, analyse_seconds, factor_nnz (of the last factorisation: L, or L + U).
 //
 //   gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod]
-//             [--lu supernodal|klu|umfpack] [--threads N] [--write-solution OUT.json] [--history]
+//             [--lu supernodal|klu|umfpack] [--threads N] [--repeat K] [--write-solution OUT.json] [--history]
 //
 // --ordering replaces the file's fill-reducing ordering (of CHOLMOD and of the supernodal LU);
 // --cholesky chooses the conic programs' Cholesky (default auto: multifrontal in 2D, CHOLMOD with cones),
 // --lu the force form's LU (default supernodal; klu and umfpack, SuiteSparse's, for comparison); --threads the
 // threads of gcd's own factorisations (SolverSettings::threads; default 0: OpenMP's thread count, at most 2);
 // --tolerance replaces the file's tolerance (and raises its acceptable tolerance to at least T);
+// --repeat solves the problem K times, each with a new solver (a fresh analysis), and reports the last solve,
+// made in a warm process (for profiling and for small problems, whose first solve pays for the process's start);
 // --history adds the residual at the start of every iteration and the step length taken in each; exit status 0 when the problem was read
 // and solved or not (the status says which), 2 for bad usage or a bad file.
 #include "OrderingOption.hpp"
@@ -28,7 +30,7 @@ namespace {
 [[noreturn]] void usage() {
   std::fprintf(stderr,
                "usage: gcd-solve FILE.json [--tolerance T] [--ordering auto|amd|metis|nesdis] "
-               "[--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--threads N] "
+               "[--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--threads N] [--repeat K] "
                "[--write-solution OUT.json] [--history]\n");
   std::exit(2);
 }
@@ -42,7 +44,7 @@ int main(int argc, char** argv) {
   std::optional<gcd::Ordering> ordering;
   std::optional<gcd::ForceFormLu> lu;
   std::optional<gcd::ConicCholesky> cholesky;
-  int threads = -1;
+  int threads = -1, repeat = 1;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--tolerance" && a + 1 < argc) {
@@ -57,6 +59,9 @@ int main(int argc, char** argv) {
     } else if (arg == "--threads" && a + 1 < argc) {
       threads = std::atoi(argv[++a]);
       if (threads < 0) usage();
+    } else if (arg == "--repeat" && a + 1 < argc) {
+      repeat = std::atoi(argv[++a]);
+      if (repeat < 1) usage();
     } else if (arg == "--cholesky" && a + 1 < argc) {
       cholesky = gcd::bench::parseChoice(gcd::bench::kConicCholeskys, argv[++a]);
       if (!cholesky) usage();
@@ -82,6 +87,7 @@ int main(int argc, char** argv) {
     if (lu) stored.settings.forceFormLu = *lu;
     if (cholesky) stored.settings.conicCholesky = *cholesky;
     if (threads >= 0) stored.settings.threads = threads;
+    for (int k = 1; k < repeat; ++k) gcd::solveStored(stored);
     const auto t0 = std::chrono::steady_clock::now();
     const gcd::StoredSolve out = gcd::solveStored(stored);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -8,6 +8,7 @@ add_library(gcd_core STATIC
   contact/PotentialContacts.cpp
   contact/SphereContacts.cpp
   scene/Validation.cpp
+  solver/BlockProducts.cpp
   solver/CholmodSolver.cpp
   solver/CompositeCone.cpp
   solver/ConicKkt.cpp

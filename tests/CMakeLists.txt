@@ -13,6 +13,7 @@ add_executable(gcd_core_tests
   pkg/contact/PotentialContactsTest.cpp
   pkg/contact/SphereContactsTest.cpp
   pkg/scene/ValidationTest.cpp
+  pkg/solver/BlockProductsTest.cpp
   pkg/solver/InteriorPointSolverTest.cpp
   pkg/solver/LinearSolverTest.cpp
   pkg/solver/OrthantTest.cpp

@@ -8,12 +8,11 @@
 
 namespace gcd {
 
-/// out = M y (size start.back())
-inline void blockMultiply(int blocks, const std::vector<int>& start, const std::vector<int>& dofStart,
-                          const std::vector<int>& dofs, const std::vector<int>& valueStart,
-                          const std::vector<double>& values, const Eigen::VectorXd& y, Eigen::VectorXd& out) {
-  out.resize(start.back());
-  for (int b = 0; b < blocks; ++b) {
+/// The rows of blocks [first, last) of out = M y (out already sized).
+inline void blockMultiplyRows(int first, int last, const std::vector<int>& start, const std::vector<int>& dofStart,
+                              const std::vector<int>& dofs, const std::vector<int>& valueStart,
+                              const std::vector<double>& values, const Eigen::VectorXd& y, Eigen::VectorXd& out) {
+  for (int b = first; b < last; ++b) {
     const int nd = dofStart[b + 1] - dofStart[b];
     const int* d = &dofs[dofStart[b]];
     const double* a = values.data() + valueStart[b];
@@ -23,6 +22,14 @@ inline void blockMultiply(int blocks, const std::vector<int>& start, const std::
       out[r] = sum;
     }
   }
+}
+
+/// out = M y (size start.back())
+inline void blockMultiply(int blocks, const std::vector<int>& start, const std::vector<int>& dofStart,
+                          const std::vector<int>& dofs, const std::vector<int>& valueStart,
+                          const std::vector<double>& values, const Eigen::VectorXd& y, Eigen::VectorXd& out) {
+  out.resize(start.back());
+  blockMultiplyRows(0, blocks, start, dofStart, dofs, valueStart, values, y, out);
 }
 
 /// out += Sign M' x (Sign = +1 or -1; rows with x_r = 0 skipped)

@@ -51,6 +51,8 @@ void ConicKkt::prepare(SolveInfo& info) {
   const ConicProblem& pb = *pb_;
   const int n = pb.n, m = pb.rows();
   K_.prepareAndAnalyse(n, pb.dofStart, pb.dofs, pb.Hupper, false, *linear_, info);
+  A_.bind(pb.blocks(), pb.rowStart, pb.dofStart, pb.dofs, pb.valueStart, pb.values, n,
+          factorisationThreads(settings_.threads));
   loadRef_ = std::max(infNorm(pb.f), kLoadFloor);
   solves_ = 0;
   y_->setZero(n);
@@ -81,10 +83,10 @@ void ConicKkt::assemble(const CompositeCone& cones, const Eigen::VectorXd*, cons
 void ConicKkt::initialPoint(Eigen::VectorXd& s, Eigen::VectorXd& z) {
   const ConicProblem& pb = *pb_;
   rhs_ = pb.f;
-  pb.multiplyTransposeAdd(pb.g, rhs_);
+  A_.transposeAdd(pb.g, rhs_);
   linear_->solve(rhs_.data(), y_->data());
   ++solves_;
-  pb.multiply(*y_, ay_);
+  A_.multiply(*y_, ay_);
   s = pb.g - ay_;
   z = -s;
 }
@@ -95,7 +97,7 @@ void ConicKkt::initialPoint(Eigen::VectorXd& s, Eigen::VectorXd& z) {
 bool ConicKkt::restingPoint(Eigen::VectorXd& s, Eigen::VectorXd& z) {
   const ConicProblem& pb = *pb_;
   leastSquaresY_ = *y_;
-  pb.multiply(leastSquaresY_, ay_);
+  A_.multiply(leastSquaresY_, ay_);
   z = ay_ - pb.g;
   s = pb.g;
   y_->setZero();
@@ -121,9 +123,9 @@ ResidualNorms ConicKkt::residuals(const CompositeCone& cones, const Eigen::Vecto
   const ConicProblem& pb = *pb_;
   const Eigen::VectorXd& y = *y_;
   atz_.setZero();
-  pb.multiply(y, ay_);
+  A_.multiply(y, ay_);
   rp_ = ay_ + s - pb.g;
-  pb.multiplyTransposeAdd(z, atz_);
+  A_.transposeAdd(z, atz_);
   pb.hessianMultiply(y, hy_);
   rd_ = hy_ - pb.f + atz_;
   dualScale_ = std::max(loadRef_, infNorm(atz_));
@@ -140,13 +142,12 @@ ResidualNorms ConicKkt::residuals(const CompositeCone& cones, const Eigen::Vecto
 // A dy is returned in ady (the direction's ds needs it too).
 void ConicKkt::solveReduced(const CompositeCone& cones, const Eigen::VectorXd& r1, const Eigen::VectorXd& r2,
                             Eigen::VectorXd& dy, Eigen::VectorXd& dz, Eigen::VectorXd& ady) {
-  const ConicProblem& pb = *pb_;
   cones.mulRegularizedInverse(r2, w_);
   rhs_ = r1;
-  pb.multiplyTransposeAdd(w_, rhs_);
+  A_.transposeAdd(w_, rhs_);
   linear_->solve(rhs_.data(), dy.data());
   ++solves_;
-  pb.multiply(dy, ady);
+  A_.multiply(dy, ady);
   w_ = ady - r2;
   cones.mulRegularizedInverse(w_, dz);
 }
@@ -170,7 +171,7 @@ void ConicKkt::refine(const CompositeCone& cones, const Eigen::VectorXd&, const 
   for (int k = 0; k < kRefinementSteps; ++k) {
     pb.hessianMultiply(dy_, hy_);
     e1_ = r1_ - hy_;
-    pb.multiplyTransposeSubtract(dz, e1_);
+    A_.transposeSubtract(dz, e1_);
     cones.mulW2(dz, w2dz_);
     e2_ = r2_ - ady_ + w2dz_;
     const double error = std::max(infNorm(e1_) / dualScale_, infNorm(e2_));
@@ -179,7 +180,7 @@ void ConicKkt::refine(const CompositeCone& cones, const Eigen::VectorXd&, const 
     solveReduced(cones, e1_, e2_, cy_, cz_, ay_);
     dy_ += cy_;
     dz += cz_;
-    pb.multiply(dy_, ady_);
+    A_.multiply(dy_, ady_);
   }
   ds = -rp_ - ady_;
 }
@@ -195,12 +196,12 @@ SolverStatus ConicKkt::certificate(const CompositeCone& cones, const Eigen::Vect
   const double ny = infNorm(y), nz = infNorm(z);
   if (nz > runAway) {
     atz_.setZero();
-    pb.multiplyTransposeAdd(z, atz_);
+    A_.transposeAdd(z, atz_);
     if (infNorm(atz_) <= kCertificate * nz && pb.g.dot(z) < -kCertificate * nz) return SolverStatus::Infeasible;
   }
   if (ny > runAway) {
     pb.hessianMultiply(y, hy_);
-    pb.multiply(y, ay_);
+    A_.multiply(y, ay_);
     ay_ = -ay_;
     if (infNorm(hy_) <= kCertificate * ny && pb.f.dot(y) > kCertificate * ny &&
         cones.minSpectral(ay_) >= -kCertificate * ny)

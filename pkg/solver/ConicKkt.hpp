@@ -11,6 +11,7 @@
 // reach 1e20 near the solution.
 #pragma once
 
+#include "solver/BlockProducts.hpp"
 #include "solver/ConicProblem.hpp"
 #include "solver/KktSystem.hpp"
 #include "solver/LinearSolver.hpp"
@@ -71,6 +72,7 @@ class ConicKkt final : public KktSystem {
   std::unique_ptr<LinearSolver> linear_;
   bool cones_ = false;  ///< linear_ was chosen for a program with second-order cones (ConicCholesky::Auto)
   ReducedMatrix K_;
+  BlockProducts A_;  ///< products with pb.A, on the factorisations' threads
   const ConicProblem* pb_ = nullptr;
   Eigen::VectorXd* y_ = nullptr;
   double loadRef_ = 1.0;    ///< largest generalised load (floored): the force reference of the residuals

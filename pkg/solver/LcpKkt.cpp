@@ -81,6 +81,8 @@ void LcpKkt::prepare(SolveInfo& info) {
   const LcpProblem& pb = *pb_;
   const int n = pb.n, m = pb.rows(), k = pb.forces();
   K_.prepareAndAnalyse(n, pb.dofStart, pb.dofs, pb.Hupper, true, *linear_, info);
+  B_.bind(pb.blocks(), pb.kinStart, pb.dofStart, pb.dofs, pb.kinValueStart, pb.kin, n,
+          factorisationThreads(settings_.threads));
   loadRef_ = std::max(infNorm(pb.f), kLoadFloor);
   solves_ = 0;
   wStart_.assign(1, 0);
@@ -309,13 +311,12 @@ void LcpKkt::applyInverse(const Eigen::VectorXd& v, Eigen::VectorXd& out) const 
 // K dy = r1 + B' X r2, dsig = X (B dy - r2), X = (W + rho I)^{-1} block by block.
 void LcpKkt::solveReduced(const Eigen::VectorXd& r1, const Eigen::VectorXd& r2, Eigen::VectorXd& dy,
                           Eigen::VectorXd& dsig) {
-  const LcpProblem& pb = *pb_;
   applyInverse(r2, xr_);
   rhs_ = r1;
-  pb.kinematicsTransposeAdd(xr_, rhs_);
+  B_.transposeAdd(xr_, rhs_);
   linear_->solve(rhs_.data(), dy.data());
   ++solves_;
-  pb.kinematics(dy, by_);
+  B_.multiply(dy, by_);
   by_ -= r2;
   applyInverse(by_, dsig);
 }
@@ -343,8 +344,8 @@ ResidualNorms LcpKkt::residuals(const CompositeCone& cones, const Eigen::VectorX
   const Eigen::VectorXd& y = *y_;
   const Eigen::VectorXd& sig = *sigma_;
   bts_.setZero();
-  pb.kinematicsTransposeAdd(sig, bts_);
-  pb.kinematics(y, rk_);
+  B_.transposeAdd(sig, bts_);
+  B_.multiply(y, rk_);
   rk_ -= pb.c;
   if (pb.compliance.size() > 0) rk_ -= pb.compliance.cwiseProduct(sig);
   pb.flowSubtract(z, rk_);
@@ -379,8 +380,8 @@ void LcpKkt::refine(const CompositeCone& cones, const Eigen::VectorXd& s, const 
   for (int it = 0; it < kRefinementSteps; ++it) {
     pb.hessianMultiply(dy_, hy_);
     e1_ = r1_ - hy_;
-    pb.kinematicsTransposeSubtract(dsig_, e1_);
-    pb.kinematics(dy_, by_);
+    B_.transposeSubtract(dsig_, e1_);
+    B_.multiply(dy_, by_);
     e2_ = r2_ - by_;
     for (int b = 0; b < pb.blocks(); ++b) {  // + W dsig
       const int k0 = pb.kinStart[b], k = pb.kinStart[b + 1] - k0;

@@ -18,6 +18,7 @@
 // default, or dense for tests), refined against the unregularised W.
 #pragma once
 
+#include "solver/BlockProducts.hpp"
 #include "solver/KktSystem.hpp"
 #include "solver/LcpProblem.hpp"
 #include "solver/LinearSolver.hpp"
@@ -78,6 +79,7 @@ class LcpKkt final : public KktSystem {
   SolverSettings settings_;
   std::unique_ptr<LinearSolver> linear_;
   ReducedMatrix K_;
+  BlockProducts B_;  ///< products with pb's kinematic matrix B, on the factorisations' threads
   const LcpProblem* pb_ = nullptr;
   Eigen::VectorXd* y_ = nullptr;
   Eigen::VectorXd* sigma_ = nullptr;

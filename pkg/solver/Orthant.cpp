@@ -27,11 +27,13 @@ void Orthant::shiftByUnit(double* x, double alpha) const { Array(x, size_) += al
 
 void Orthant::floorInterior(double* x, double floor) const { Array(x, size_) = Array(x, size_).max(floor); }
 
+// Without branches, the divisions vectorised (rows move either way at random: a branch per row mispredicted
+// half the time took 6 ns per row at 676,000 rows).
 double Orthant::stepLength(const double* x, const double* dx) const {
-  double alpha = std::numeric_limits<double>::infinity();
-  for (int r = 0; r < size_; ++r)
-    if (dx[r] < 0) alpha = std::min(alpha, -x[r] / dx[r]);
-  return alpha;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (size_ == 0) return kInf;
+  const ConstArray xa(x, size_), dxa(dx, size_);
+  return (dxa < 0).select(-xa / dxa, kInf).minCoeff();
 }
 
 void Orthant::setIdentityScaling() {
@@ -65,14 +67,32 @@ void Orthant::mulRegularizedInverse(const double* x, double* y) const {
 }
 
 // K_b = sum_r D~_r a_r a_r', upper triangle, D~ = 1 / (s/z + rho).
-void Orthant::addReduced(const double* a, int rows, int nd, int firstRow, double* kValues, const int* map) const {
-  const double* d = regularized_.data() + firstRow;
-  for (int i = 0; i < nd; ++i)
-    for (int j = i; j < nd; ++j) {
+namespace {
+
+// K += A_b' D A_b for a block of `rows` rows over `nd` unknowns (upper triangle, row by row, in `map`'s order);
+// compile-time sizes for the usual blocks let the compiler unroll the loops.
+template <int Nd, int Rows>
+void addBlock(const double* d, const double* a, int rows, int nd, double* kValues, const int* map) {
+  const int n = Nd > 0 ? Nd : nd, m = Rows > 0 ? Rows : rows;
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j) {
       double v = 0.0;
-      for (int r = 0; r < rows; ++r) v += d[r] * a[r * nd + i] * a[r * nd + j];
+      for (int r = 0; r < m; ++r) v += d[r] * a[r * n + i] * a[r * n + j];
       kValues[*map++] += v;
     }
+}
+
+}  // namespace
+
+// The blocks of a step's programs: a disc pair's two or three rows over six unknowns, a disc–wall contact's
+// over three (3D and rolling blocks take the general loop). The same operations in the same order either way.
+void Orthant::addReduced(const double* a, int rows, int nd, int firstRow, double* kValues, const int* map) const {
+  const double* d = regularized_.data() + firstRow;
+  if (nd == 6 && rows == 2) return addBlock<6, 2>(d, a, rows, nd, kValues, map);
+  if (nd == 6 && rows == 3) return addBlock<6, 3>(d, a, rows, nd, kValues, map);
+  if (nd == 3 && rows == 2) return addBlock<3, 2>(d, a, rows, nd, kValues, map);
+  if (nd == 3 && rows == 3) return addBlock<3, 3>(d, a, rows, nd, kValues, map);
+  addBlock<0, 0>(d, a, rows, nd, kValues, map);
 }
 
 void Orthant::affineRhs(const double* s, const double* z, double* d) const {

@@ -35,7 +35,10 @@ TEST(StoredProblems, ReplayAsRecorded) {
   for (auto it = expected.begin(); it != expected.end(); ++it) {
     SCOPED_TRACE(it.key());
     const nlohmann::json& e = it.value();
-    const StoredProblem stored = readProblem(kDir + "/" + it.key());
+    StoredProblem stored = readProblem(kDir + "/" + it.key());
+    // One thread, as the outcomes were recorded (make_problems.py, OMP_NUM_THREADS=1): with two, the
+    // factorisations of the larger programs sum in another order and the last bits differ.
+    stored.settings.threads = 1;
     const StoredSolve out = solveStored(stored);
     const SolveInfo& info = out.info;
     EXPECT_EQ(toString(info.status), e.at("status").get<std::string>());
