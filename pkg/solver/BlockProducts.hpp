@@ -28,9 +28,11 @@ class BlockProducts {
 
   bool parallel() const { return parallel_; }
 
-  /// Entries from which two threads share the products. One product of 840,000 entries (26,000 discs) takes
-  /// ≈ 1 ms, against ≈ 0.06 ms to start and join a thread.
-  static constexpr long kParallelEntries = 1L << 19;
+  /// Entries from which two threads share the products. Measured on gcd-bench's warm steps with two threads
+  /// (the same binary, shared and serial products interleaved): 64,000 discs (2.5M entries) 0.27 s and
+  /// 100,000 discs (4.1M) 0.9 s less per step, 26,000 discs (0.84M) 60-90 ms more (the copy by columns made
+  /// per solve and the gather cost more than the second thread saves on products of ≈ 0.5 ms).
+  static constexpr long kParallelEntries = 2L << 20;
 
  private:
   template <int Sign>

@@ -55,7 +55,7 @@ Eigen::SparseMatrix<double> sparse(const BlockMatrix& m) {
 }
 
 TEST(BlockProducts, TwoThreadsGiveOneThreadsNumbersBitForBit) {
-  const BlockMatrix m = randomBlocks(40000, 120000, 7);
+  const BlockMatrix m = randomBlocks(100000, 320000, 7);
   ASSERT_GE(static_cast<long>(m.values.size()), BlockProducts::kParallelEntries);
   const int blocks = static_cast<int>(m.start.size()) - 1, rows = m.start.back();
   BlockProducts one, two;
