@@ -72,6 +72,7 @@ const std::vector<Attribute>& table() {
       plain<int>("maxSplits", [](EngineSettings& e) -> int& { return e.step.maxSplits; }),
       plain<int>("splitAlmostSolved", [](EngineSettings& e) -> int& { return e.step.splitAlmostSolved; }),
       plain<int>("halvesAfterSplit", [](EngineSettings& e) -> int& { return e.step.halvesAfterSplit; }),
+      plain<int>("releaseJams", [](EngineSettings& e) -> int& { return e.step.releaseJams; }),
       // The contact model from two switches: frictionless wins; otherwise rolling free or locked.
       {"frictionless",
        [](EngineSettings& e, const bp::object& v) {

@@ -522,6 +522,7 @@ void common(const Result& r, bp::dict& d) {
   d["penetration"] = r.penetration;
   d["coneResidual"] = r.coneResidual;
   d["addedContacts"] = r.addedContacts;
+  d["softenedContacts"] = r.solve.softenedContacts;
   d["substeps"] = r.substeps;
   d["splitFrom"] = std::string(toString(r.splitFrom));
 }

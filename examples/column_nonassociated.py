@@ -132,6 +132,8 @@ def runCollapse(O, column, nu, steps, args, label, snapTbars=(), log=print):
             "active_contacts": d.get("activeContacts") if entry else None,
             "potential_contacts": d.get("potentialContacts") if entry else None,
             "max_overlap": d.get("maxOverlap") if entry else None,
+            "substeps": d.get("substeps") if entry else None,
+            "softened_contacts": d.get("softenedContacts") if entry else None,
         }
         records.append(rec)
         if error is not None:

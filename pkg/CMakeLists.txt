@@ -16,6 +16,7 @@ add_library(gcd_core STATIC
   solver/DenseSolver.cpp
   solver/InteriorPointSolver.cpp
   solver/KktSystem.cpp
+  solver/JamRelease.cpp
   solver/KluSolver.cpp
   solver/LcpKkt.cpp
   solver/LcpProblem.cpp

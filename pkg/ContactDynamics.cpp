@@ -1,5 +1,7 @@
 #include "ContactDynamics.hpp"
 
+#include "solver/JamRelease.hpp"
+
 #include "assembly/StepAssembler.hpp"
 #include "scene/Validation.hpp"
 #include "InputError.hpp"
@@ -109,7 +111,8 @@ StepResult ContactDynamics::stepOnce(const Scene& scene) {
       [&] {
         if (export_.active())
           as.forceForm ? writeProblem(export_.nextPath(), lcp_, s.solver) : writeProblem(export_.nextPath(), conic_, s.solver);
-        return as.forceForm ? solver_->solve(lcp_, lcpSolution_) : solver_->solve(conic_, conicSolution_);
+        return as.forceForm ? solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams)
+                            : solver_->solve(conic_, conicSolution_);
       },
       [&]() -> const Eigen::VectorXd& { return solvedUnknowns(as); },
       [&](bool add) { return addMissedContacts(scene, as, result, add); });

@@ -1,5 +1,7 @@
 #include "SphereDynamics.hpp"
 
+#include "solver/JamRelease.hpp"
+
 #include "InputError.hpp"
 #include "StepDriver.hpp"
 #include "contact/MissedContacts.hpp"
@@ -98,7 +100,8 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene) {
         if (export_.active())
           as.forceForm ? writeProblem(export_.nextPath(), lcp_, s.solver)
                        : writeProblem(export_.nextPath(), problem_, s.solver);
-        return as.forceForm ? solver_->solve(lcp_, lcpSolution_) : solver_->solve(problem_, solution_);
+        return as.forceForm ? solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams)
+                            : solver_->solve(problem_, solution_);
       },
       [&]() -> const Eigen::VectorXd& { return unknowns(as); },
       [&](bool add) { return addMissedContacts(scene, as, result, add); });

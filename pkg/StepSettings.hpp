@@ -83,6 +83,14 @@ struct StepSettings {
   /// than it started renews the count. The steps are then the same rule at half the time step. 0 (the
   /// default): every step first tried whole. Range [0, 1000].
   int halvesAfterSplit = 0;
+  /// Non-associated dynamic steps with the tangential spring: a solve that fails (stalled or out of
+  /// iterations above acceptableTolerance) is solved again with the springs of its jammed contacts (a
+  /// complementarity pair collapsed below 10^-3 of the mean, at most 1 % of the contacts) three times softer,
+  /// up to this many rounds, each kept only if it solves the step or lowers its residual
+  /// (solver/JamRelease.hpp; the contacts softened are counted in the step log, softenedContacts). Before
+  /// any step splitting. The 26,000-disc settled packing with nu = 0 is solved by it (stalled at 8.4e-4
+  /// without). 0: off. Range [0, 10].
+  int releaseJams = 2;
 };
 
 }  // namespace gcd

@@ -15,6 +15,7 @@ add_executable(gcd_core_tests
   pkg/scene/ValidationTest.cpp
   pkg/solver/BlockProductsTest.cpp
   pkg/solver/InteriorPointSolverTest.cpp
+  pkg/solver/JamReleaseTest.cpp
   pkg/solver/LinearSolverTest.cpp
   pkg/solver/OrthantTest.cpp
   pkg/solver/SecondOrderConeTest.cpp

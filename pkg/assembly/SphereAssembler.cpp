@@ -331,9 +331,11 @@ void assembleSphereStep(const SphereScene& scene, const StepSettings& s, const s
     as.block[c] = pb.addBlock(ConeKind::SecondOrderCone, dofs, nfree, rows, rhs, 3);
   }
   as.previousTangential.clear();
+  as.springOffset.resize(0);
   if (forceForm && dynamic && s.tangentialCompliance > 0) {
     // The spring of 2D (StepAssembler.cpp) on both tangential components, only where nu < mu.
     lcp.compliance.setZero(lcp.forces());
+    as.springOffset.setZero(lcp.forces());
     as.previousTangential.assign(contacts.size(), Vec3::Zero());
     for (size_t c = 0; c < contacts.size(); ++c) {
       const int b = as.block[c];
@@ -352,8 +354,10 @@ void assembleSphereStep(const SphereScene& scene, const StepSettings& s, const s
       Vec3 q = stored - n * n.dot(stored);
       if (q.norm() > 0) q *= stored.norm() / q.norm();
       as.previousTangential[c] = q;
-      lcp.c[k0 + 1] -= R * q.dot(as.tangent[c][0]) / F;
-      lcp.c[k0 + 2] -= R * q.dot(as.tangent[c][1]) / F;
+      as.springOffset[k0 + 1] = R * q.dot(as.tangent[c][0]) / F;
+      as.springOffset[k0 + 2] = R * q.dot(as.tangent[c][1]) / F;
+      lcp.c[k0 + 1] -= as.springOffset[k0 + 1];
+      lcp.c[k0 + 2] -= as.springOffset[k0 + 2];
     }
   }
 }

@@ -60,6 +60,9 @@ struct SphereAssembly {
   /// (contacts, or empty without the tangential spring) the remembered tangential force q_prev [N], as this
   /// step's q (SphereContactResult), turned into this step's tangent plane (0 if none)
   std::vector<Vec3> previousTangential;
+  /// (force components, or empty without the spring) R q_prev / F along t1, t2: what the spring subtracted
+  /// from the kinematic offsets (JamRelease.hpp rescales it with the compliance)
+  Eigen::VectorXd springOffset;
 };
 
 /// A right-handed orthonormal basis (t1, t2) of the plane orthogonal to the unit vector n, with t2 = n x t1:

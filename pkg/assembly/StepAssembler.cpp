@@ -159,6 +159,7 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
   as.rollingLimit.resize(contacts.size());
   as.block.assign(contacts.size(), -1);
   as.previousTangential.clear();
+  as.springOffset.resize(0);
   bool force = form == AssemblyForm::Force;
   for (size_t c = 0; c < contacts.size(); ++c) {
     const double mu = as.mu[c] = contactFriction(scene, contacts[c], s.model);
@@ -283,6 +284,7 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
     // with dt^2 (StepSettings::tangentialCompliance). The elastic reference q_prev enters the slip's offset:
     // slip - R_t (q - q_prev) = the plastic flow.
     lcp.compliance.setZero(lcp.forces());
+    as.springOffset.setZero(lcp.forces());
     as.previousTangential.assign(contacts.size(), 0.0);
     // Only the contacts that slide non-associated (nu < mu): the others keep the rigid rule, so nu -> mu
     // approaches the associated answer.
@@ -301,7 +303,8 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
           pairKey(scene.discs[pc.i].id, wall ? scene.walls[pc.wall].id : scene.discs[pc.j].id, wall));
       if (it == scene.tangentialForces.end()) continue;
       as.previousTangential[c] = it->second;
-      lcp.c[k0 + 1] -= R * it->second / F;
+      as.springOffset[k0 + 1] = R * it->second / F;
+      lcp.c[k0 + 1] -= as.springOffset[k0 + 1];
     }
   }
 }

@@ -46,6 +46,9 @@ struct StepAssembly {
   /// (contacts, or empty without the tangential spring) the remembered tangential force q_prev [N]
   /// (Scene::tangentialForces; 0 if none) of the contacts that carry the spring
   std::vector<double> previousTangential;
+  /// (force components, or empty without the spring) R q_prev / F: what the spring subtracted from each
+  /// component's kinematic offset (JamRelease.hpp rescales it with the compliance)
+  Eigen::VectorXd springOffset;
 };
 
 /// Contact kinematics of eq. (33): closing du_N = BN . d + cN and slip du_T = BT . d + cT over the local

@@ -133,6 +133,7 @@ void validateSettings(const StepSettings& s) {
     fail(who, "splitAlmostSolved", s.splitAlmostSolved, "[0, 10]");
   if (!(s.halvesAfterSplit >= 0 && s.halvesAfterSplit <= 1000))
     fail(who, "halvesAfterSplit", s.halvesAfterSplit, "[0, 1000]");
+  if (!(s.releaseJams >= 0 && s.releaseJams <= 10)) fail(who, "releaseJams", s.releaseJams, "[0, 10]");
   validate(s.solver);
 }
 

@@ -26,6 +26,7 @@ void SolveInfo::accumulateCost(const SolveInfo& later) {
   iterations += later.iterations;
   factorizations += later.factorizations;
   solves += later.solves;
+  softenedContacts += later.softenedContacts;
   analyseSeconds += later.analyseSeconds;
   factorizationSeconds += later.factorizationSeconds;
   substitutionSeconds += later.substitutionSeconds;
@@ -33,7 +34,7 @@ void SolveInfo::accumulateCost(const SolveInfo& later) {
 }
 
 void SolveInfo::setCost(const SolveInfo& total) {
-  iterations = factorizations = solves = 0;
+  iterations = factorizations = solves = softenedContacts = 0;
   analyseSeconds = factorizationSeconds = substitutionSeconds = solveSeconds = 0.0;
   accumulateCost(total);
 }

@@ -47,6 +47,9 @@ struct SolveInfo {
   int unknowns = 0;                     ///< free DOFs
   bool symbolicReused = false;          ///< the ordering of the previous solve was reused
   bool orderingKept = false;            ///< a new pattern analysed on the previous one's ordering (reuseOrdering)
+  /// Force form: contacts whose tangential spring was softened to release a jam (JamRelease.hpp), counted
+  /// over every attempt like the cost
+  int softenedContacts = 0;
 
   /// Adds a later solve of the same step (a substep, or a re-solve with added contacts): iterations,
   /// factorisations, solves and times are summed; the per-iteration records (residualHistory,

@@ -13,6 +13,7 @@ SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
                   ("rolling_resistance", "rollingResistance", float),
                   ("split_almost_solved", "splitAlmostSolved", int),
                   ("halves_after_split", "halvesAfterSplit", int),
+                  ("release_jams", "releaseJams", int),
                   ("centrality_correctors", "centralityCorrectors", int),
                   ("reach_factor", "reachFactor", float),
                   ("absolute_reach", "absoluteReach", float),
@@ -21,9 +22,9 @@ SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
 
 def addSolverArguments(parser):
     """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance, --rolling-resistance,
-    --split-almost-solved, --halves-after-split, --centrality-correctors, --reach-factor, --absolute-reach, --export-problem (default:
+    --split-almost-solved, --halves-after-split, --release-jams, --centrality-correctors, --reach-factor, --absolute-reach, --export-problem (default:
     the engine's; --tangential-compliance 0 is the rigid rule; --rolling-resistance ETA replaces the materials'
-    rolling resistance; --split-almost-solved 0 accepts almost solved steps as they are; --export-problem DIR
+    rolling resistance; --split-almost-solved 0 accepts almost solved steps as they are; --release-jams 0 keeps every spring as set; --export-problem DIR
     writes every solve's program there, for gcd-solve)."""
     for dest, attribute, kind in SOLVER_OPTIONS:
         parser.add_argument("--" + dest.replace("_", "-"), type=kind, default=None,

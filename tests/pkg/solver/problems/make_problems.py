@@ -7,6 +7,9 @@
 Problems (the file format is docs/problem-format.md):
   column_1500_step10.json       the 11th step of the 1,500-disc column collapse (examples/column_collapse.py
                                 defaults: a = 1.42, mu = 0.5, 100 steps to t-bar = 4), exported by the engine
+  column_1500_coulomb_jam.json  the 15th step of the same column collapsed in 100 steps with Coulomb friction
+                                (dilation 0, the default tangential spring), every step taken whole and
+                                releaseJams 0: a step that stalls on one jammed contact (JamRelease.hpp)
   biaxial_500_static.json       the 5th static increment of a 500-disc biaxial test (gcd.biaxial defaults)
   biaxial_500_nu001.json        the same increment with dilation 0.01: the LCP in the force form, which
                                 ends on the stall rule
@@ -50,7 +53,9 @@ def exportedStep(O, engine, directory, name):
         os.replace(first, os.path.join(directory, name))
 
 
-def makeColumn(directory):
+def releasedColumn(steps, taken, **engineSettings):
+    """The 1,500-disc column of examples/column_collapse.py (a = 1.42, mu = 0.5, seed 1), released and collapsed
+    to t-bar = 4 in `steps` steps by a gcd engine with `engineSettings`, after `taken` of them: (O, engine)."""
     import yade
     import gcd
     from gcd import collapse
@@ -59,12 +64,30 @@ def makeColumn(directory):
     g = 9.81
     tscale = math.sqrt(column.height(O) / g)
     O.bodies.erase(column.gate)
-    engine = gcd.ContactDynamicsEngine(gravity=(0, -g, 0), theta=1.0, label="gcdColumn")
+    engine = gcd.ContactDynamicsEngine(gravity=(0, -g, 0), theta=1.0, **engineSettings)
     O.engines = [engine]
-    O.dt = 4.0 * tscale / 100
-    for _ in range(10):
+    O.dt = 4.0 * tscale / steps
+    for _ in range(taken):
         O.step()
-    exportedStep(O, O.engines[0], directory, "column_1500_step10.json")
+    return O, engine
+
+
+def makeColumn(directory):
+    O, engine = releasedColumn(100, 10, label="gcdColumn")
+    exportedStep(O, engine, directory, "column_1500_step10.json")
+
+
+def makeColumnJam(directory):
+    # Every step taken whole (no splitting, almost solved steps accepted), the springs as set.
+    O, engine = releasedColumn(100, 14, label="gcdColumnJam", dilation=0.0, releaseJams=0, maxSplits=0,
+                               splitAlmostSolved=0)
+    with tempfile.TemporaryDirectory() as tmp:
+        engine.exportProblem = tmp
+        try:  # it stalls, and the step is not taken
+            O.step()
+        except RuntimeError:
+            pass
+        os.replace(os.path.join(tmp, "step-14.json"), os.path.join(directory, "column_1500_coulomb_jam.json"))
 
 
 def makeBiaxial(directory):
@@ -241,7 +264,7 @@ def solve(gcdSolve, path):
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--gcd-solve", default=os.path.join(ROOT, "build", "bench", "gcd-solve"))
-    p.add_argument("--only", nargs="*", choices=("column", "biaxial", "spheres", "conic"),
+    p.add_argument("--only", nargs="*", choices=("column", "columnjam", "biaxial", "spheres", "conic"),
                    default=None)
     p.add_argument("--expected-only", action="store_true")
     args = p.parse_args(argv)
@@ -249,9 +272,11 @@ def main(argv):
     expected = json.load(open(expectedPath)) if os.path.exists(expectedPath) else {}
     references = {k: {r: v[r] for r in ("objective_reference", "reference") if r in v} for k, v in expected.items()}
     if not args.expected_only:
-        only = args.only or ("column", "biaxial", "spheres", "conic")
+        only = args.only or ("column", "columnjam", "biaxial", "spheres", "conic")
         if "column" in only:
             makeColumn(HERE)
+        if "columnjam" in only:
+            makeColumnJam(HERE)
         if "biaxial" in only:
             makeBiaxial(HERE)
         if "spheres" in only:
