@@ -85,7 +85,8 @@ def _run(label, key):
     s.log.append({"iter": O.iter, "time": O.time, "status": d["status"], "stalled": d["stalled"],
                   "iterations": d["iterations"], "residual": d["residual"], "looseGrains": d.get("looseGrains"),
                   "looseDiscs": d.get("looseGrains"),
-                  "substeps": d.get("substeps", 1), "flowRuleResidual": d.get("flowRuleResidual"),
+                  "substeps": d.get("substeps", 1), "softenedContacts": d.get("softenedContacts", 0),
+                  "flowRuleResidual": d.get("flowRuleResidual"),
                   "penetration": d.get("penetration"), "coneResidual": d.get("coneResidual"),
                   "seconds": d.get("stepSeconds")})
     if not solved:
@@ -130,7 +131,8 @@ def stepLog(label=_LABEL):
     """One record per step the engine `label` attempted since its session began (a new session starts when
     its settings change or O.iter jumps, e.g. after O.load): iter, time, status ('solved', 'almost solved',
     'stalled', ...), stalled (the solve ended on the stall rule), iterations, final residual, looseGrains (discs
-    or spheres touching nothing; also as looseDiscs), substeps, seconds (the step's wall time), and the sliding
+    or spheres touching nothing; also as looseDiscs), substeps, softenedContacts (contacts whose tangential spring
+    was softened to release a jammed Coulomb step, releaseJams), seconds (the step's wall time), and the sliding
     rule checked contact by contact on the answer (None for a step that did not solve; of the last substep
     when split): flowRuleResidual (mean radii, weighted by the forces over the largest normal force p_max: the
     largest (p/p_max)|gap' - nu |slip|| + ((mu p - |q|)/p_max)|slip| + max(0, -q slip)/p_max, slip the

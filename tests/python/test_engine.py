@@ -187,6 +187,11 @@ def test_bad_settings_are_rejected_when_set():
     assert e.halvesAfterSplit == 0
     with pytest.raises(ValueError, match=r"halvesAfterSplit = -1 is outside its allowed range \[0, 1000\]"):
         e.halvesAfterSplit = -1
+    assert e.releaseJams == 2
+    with pytest.raises(ValueError, match=r"releaseJams = 11 is outside its allowed range \[0, 10\]"):
+        e.releaseJams = 11
+    e.releaseJams = 0
+    assert e.releaseJams == 0
     assert e.pairSearch == "auto" and e.reuseOrdering is False
     with pytest.raises(ValueError, match="pairSearch = 'octree' is outside its allowed values"):
         e.pairSearch = "octree"
@@ -470,3 +475,32 @@ def test_tangential_springs_survive_a_change_of_settings(O):
         O.step()
     assert O.bodies[a].state.pos[0] == pytest.approx(x40, abs=1e-4 * stretch)
     assert gcd.stepLog("spring")[-1]["status"] == "solved"
+
+
+def test_a_jammed_coulomb_step_is_released_by_a_softer_spring_at_its_jammed_contact(O):
+    # The column of tests/pkg/solver/problems (make_problems.py, column_1500_coulomb_jam.json): with every
+    # step taken whole, its 15th step stalls at 1.7e-4 on one jammed contact. With releaseJams the same step
+    # is solved, that contact's spring three times softer, the springs' remembered forces (the first steps'
+    # q_prev) carried through; without it the step fails and nothing moves.
+    g = 9.81
+    col = collapse.buildColumn(O, particles=1500, aspect=1.42, mu=0.5, seed=1, verbose=False)
+    tscale = math.sqrt(col.height(O) / g)
+    O.bodies.erase(col.gate)
+    engine = gcd.ContactDynamicsEngine(gravity=(0, -g, 0), theta=1.0, dilation=0.0, releaseJams=0, maxSplits=0,
+                                       splitAlmostSolved=0)
+    O.engines = [engine]
+    O.dt = 4.0 * tscale / 100
+    for _ in range(14):
+        O.step()
+    before = snapshot(O)
+    with pytest.raises(RuntimeError, match="status 'stalled'"):
+        O.step()
+    assert snapshot(O) == before and O.iter == 14
+    engine.releaseJams = 2
+    O.step()
+    d = engine.info()
+    assert O.iter == 15 and d["status"] == "solved" and d["substeps"] == 1
+    assert 1 <= d["softenedContacts"] <= 3
+    assert gcd.stepLog()[-1]["softenedContacts"] == d["softenedContacts"]
+    # The rule holds contact by contact with the softened spring's elastic slip (mean radii).
+    assert d["flowRuleResidual"] < 1e-4 and d["coneResidual"] < 1e-6 and d["penetration"] < 1e-5
