@@ -137,6 +137,12 @@ void CompositeCone::addReduced(int block, const double* a, int rows, int nd, dou
     socs_[seg.index].addReduced(a, rows, nd, 0, kValues, map);
 }
 
+void CompositeCone::addReducedWithin(int block, const double* a, int rows, int nd, double* kValues, const int* map,
+                                     int lo, int hi) const {
+  orthants_[segments_[blockSegment_[block]].index].addReducedWithin(a, rows, nd, blockFirstRow_[block], kValues, map,
+                                                                    lo, hi);
+}
+
 void CompositeCone::affineRhs(const Eigen::VectorXd& s, const Eigen::VectorXd& z, Eigen::VectorXd& d) const {
   forEach([&](const auto& cone, int k) { cone.affineRhs(s.data() + k, z.data() + k, d.data() + k); });
 }

@@ -48,6 +48,9 @@ class CompositeCone {
   void mulRegularizedInverse(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
   /// Block b's A_b' (W^2 + rho I)^{-1} A_b into kValues (see Cone::addReduced).
   void addReduced(int block, const double* a, int rows, int nd, double* kValues, const int* map) const;
+  /// The same for the entries whose position in kValues lies in [lo, hi) (orthantOnly() cones only).
+  void addReducedWithin(int block, const double* a, int rows, int nd, double* kValues, const int* map, int lo,
+                        int hi) const;
 
   void affineRhs(const Eigen::VectorXd& s, const Eigen::VectorXd& z, Eigen::VectorXd& d) const;
   void centredRhs(const Eigen::VectorXd& s, const Eigen::VectorXd& z, double sigmaMu, Eigen::VectorXd& d) const;

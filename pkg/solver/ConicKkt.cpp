@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace gcd {
 namespace {
@@ -65,9 +66,24 @@ void ConicKkt::prepare(SolveInfo& info) {
 void ConicKkt::assemble(const CompositeCone& cones, const Eigen::VectorXd*, const Eigen::VectorXd*) {
   const ConicProblem& pb = *pb_;
   K_.setHessian(pb.H, pb.Hupper);
-  for (int b = 0; b < pb.blocks(); ++b)
-    cones.addReduced(b, &pb.values[pb.valueStart[b]], pb.rowStart[b + 1] - pb.rowStart[b],
-                     pb.dofStart[b + 1] - pb.dofStart[b], K_.values(), K_.blockMap(b));
+  if (A_.parallel() && cones.orthantOnly()) {
+    // Two threads, each over every block but for the entries of its half of K's values: each entry gets the
+    // same terms in the same order as with one thread (tested). Measured with two threads, alternated with
+    // the serial assembly: 100,000 discs 0.28 s less per step (29 assemblies), 64,000 discs 0.07 s.
+    const int nnz = static_cast<int>(K_.pattern().nnz()), half = nnz / 2;
+    const auto part = [&](int lo, int hi) {
+      for (int b = 0; b < pb.blocks(); ++b)
+        cones.addReducedWithin(b, &pb.values[pb.valueStart[b]], pb.rowStart[b + 1] - pb.rowStart[b],
+                               pb.dofStart[b + 1] - pb.dofStart[b], K_.values(), K_.blockMap(b), lo, hi);
+    };
+    std::thread other([&] { part(half, nnz); });
+    part(0, half);
+    other.join();
+  } else {
+    for (int b = 0; b < pb.blocks(); ++b)
+      cones.addReduced(b, &pb.values[pb.valueStart[b]], pb.rowStart[b + 1] - pb.rowStart[b],
+                       pb.dofStart[b + 1] - pb.dofStart[b], K_.values(), K_.blockMap(b));
+  }
   // Relative to each diagonal entry: near the solution K's diagonal spans up to eighteen orders of magnitude
   // (inertia against contact terms up to 1 / rho), and a shift relative to the mean diagonal is then larger
   // than the inertia of every unknown not held by a closing contact, which refinement must then undo. Per

@@ -71,15 +71,28 @@ namespace {
 
 // K += A_b' D A_b for a block of `rows` rows over `nd` unknowns (upper triangle, row by row, in `map`'s order);
 // compile-time sizes for the usual blocks let the compiler unroll the loops.
-template <int Nd, int Rows>
-void addBlock(const double* d, const double* a, int rows, int nd, double* kValues, const int* map) {
+// Only the entries whose position lies in [lo, hi) (Within: two threads share K's values by position).
+template <int Nd, int Rows, bool Within>
+void addBlock(const double* d, const double* a, int rows, int nd, double* kValues, const int* map, int lo, int hi) {
   const int n = Nd > 0 ? Nd : nd, m = Rows > 0 ? Rows : rows;
   for (int i = 0; i < n; ++i)
     for (int j = i; j < n; ++j) {
+      const int at = *map++;
+      if (Within && (at < lo || at >= hi)) continue;
       double v = 0.0;
       for (int r = 0; r < m; ++r) v += d[r] * a[r * n + i] * a[r * n + j];
-      kValues[*map++] += v;
+      kValues[at] += v;
     }
+}
+
+template <bool Within>
+void addReducedBlock(const double* d, const double* a, int rows, int nd, double* kValues, const int* map, int lo,
+                     int hi) {
+  if (nd == 6 && rows == 2) return addBlock<6, 2, Within>(d, a, rows, nd, kValues, map, lo, hi);
+  if (nd == 6 && rows == 3) return addBlock<6, 3, Within>(d, a, rows, nd, kValues, map, lo, hi);
+  if (nd == 3 && rows == 2) return addBlock<3, 2, Within>(d, a, rows, nd, kValues, map, lo, hi);
+  if (nd == 3 && rows == 3) return addBlock<3, 3, Within>(d, a, rows, nd, kValues, map, lo, hi);
+  addBlock<0, 0, Within>(d, a, rows, nd, kValues, map, lo, hi);
 }
 
 }  // namespace
@@ -87,12 +100,12 @@ void addBlock(const double* d, const double* a, int rows, int nd, double* kValue
 // The blocks of a step's programs: a disc pair's two or three rows over six unknowns, a disc–wall contact's
 // over three (3D and rolling blocks take the general loop). The same operations in the same order either way.
 void Orthant::addReduced(const double* a, int rows, int nd, int firstRow, double* kValues, const int* map) const {
-  const double* d = regularized_.data() + firstRow;
-  if (nd == 6 && rows == 2) return addBlock<6, 2>(d, a, rows, nd, kValues, map);
-  if (nd == 6 && rows == 3) return addBlock<6, 3>(d, a, rows, nd, kValues, map);
-  if (nd == 3 && rows == 2) return addBlock<3, 2>(d, a, rows, nd, kValues, map);
-  if (nd == 3 && rows == 3) return addBlock<3, 3>(d, a, rows, nd, kValues, map);
-  addBlock<0, 0>(d, a, rows, nd, kValues, map);
+  addReducedBlock<false>(regularized_.data() + firstRow, a, rows, nd, kValues, map, 0, 0);
+}
+
+void Orthant::addReducedWithin(const double* a, int rows, int nd, int firstRow, double* kValues, const int* map,
+                               int lo, int hi) const {
+  addReducedBlock<true>(regularized_.data() + firstRow, a, rows, nd, kValues, map, lo, hi);
 }
 
 void Orthant::affineRhs(const double* s, const double* z, double* d) const {

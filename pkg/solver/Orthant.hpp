@@ -29,6 +29,9 @@ class Orthant final : public Cone {
   void mulW2(const double* x, double* y) const override;
   void mulRegularizedInverse(const double* x, double* y) const override;
   void addReduced(const double* a, int rows, int nd, int firstRow, double* kValues, const int* map) const override;
+  /// addReduced for the entries whose position in kValues lies in [lo, hi) only, the others skipped.
+  void addReducedWithin(const double* a, int rows, int nd, int firstRow, double* kValues, const int* map, int lo,
+                        int hi) const;
 
   void affineRhs(const double* s, const double* z, double* d) const override;
   void centredRhs(const double* s, const double* z, double sigmaMu, double* d) const override;

@@ -93,5 +93,32 @@ TEST(Orthant, ReducedBlockIsTheWeightedSumOfRowProducts) {
   EXPECT_DOUBLE_EQ(k[2], d2 * 4 + d3 * 9);
 }
 
+// The blocks of a 2D step (two or three rows over six unknowns, or over three) added to K by two threads, each
+// for its half of K's positions, give K bit for bit as one pass does: every entry the same terms in the same
+// order.
+TEST(Orthant, ReducedBlocksAddedByPositionRangesEqualOnePass) {
+  const int rows = 3 * 400;
+  Orthant cone(rows);
+  std::vector<double> s(rows), z(rows);
+  for (int r = 0; r < rows; ++r) s[r] = 1.0 + std::sin(0.7 * r) * 0.9, z[r] = 1.0 + std::cos(1.3 * r) * 0.9;
+  ASSERT_TRUE(cone.updateScaling(s.data(), z.data(), 1e-9));
+  const int positions = 900;
+  std::vector<double> one(positions, 0.25), split(positions, 0.25);
+  int first = 0;
+  for (int b = 0; first < rows; ++b) {
+    const int nr = b % 3 == 2 ? 3 : 2, nd = b % 4 == 3 ? 3 : 6, pairs = nd * (nd + 1) / 2;
+    if (first + nr > rows) break;
+    std::vector<double> a(static_cast<size_t>(nr) * nd);
+    for (size_t e = 0; e < a.size(); ++e) a[e] = std::sin(0.37 * (b + 1) * (e + 1));
+    std::vector<int> map(pairs);
+    for (int p = 0; p < pairs; ++p) map[p] = (b * 131 + p * 37) % positions;  // positions shared by blocks
+    cone.addReduced(a.data(), nr, nd, first, one.data(), map.data());
+    cone.addReducedWithin(a.data(), nr, nd, first, split.data(), map.data(), 0, positions / 3);
+    cone.addReducedWithin(a.data(), nr, nd, first, split.data(), map.data(), positions / 3, positions);
+    first += nr;
+  }
+  for (int p = 0; p < positions; ++p) EXPECT_EQ(one[p], split[p]) << p;
+}
+
 }  // namespace
 }  // namespace gcd
