@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <thread>
 #include <stdexcept>
 #include <string>
 
@@ -101,14 +102,25 @@ void CompositeCone::floorInterior(Eigen::VectorXd& x, double floor) const {
   forEach([&](const auto& cone, int start) { cone.floorInterior(x.data() + start, floor); });
 }
 
-double CompositeCone::stepLength(const Eigen::VectorXd& s, const Eigen::VectorXd& ds, const Eigen::VectorXd& z,
-                                 const Eigen::VectorXd& dz) const {
+double CompositeCone::stepLength(const Eigen::VectorXd& x, const Eigen::VectorXd& dx) const {
   double alpha = std::numeric_limits<double>::infinity();
   forEach([&](const auto& cone, int start) {
-    alpha = std::min({alpha, cone.stepLength(s.data() + start, ds.data() + start),
-                      cone.stepLength(z.data() + start, dz.data() + start)});
+    alpha = std::min(alpha, cone.stepLength(x.data() + start, dx.data() + start));
   });
   return alpha;
+}
+
+// With two threads (setThreads) and at least kParallelRows rows, s's step on one and z's on the other (a
+// minimum: the same number either way). At 100,000 discs (676,000 rows) ten of these per iteration took
+// ≈ 0.4 s of a 15.5 s step.
+double CompositeCone::stepLength(const Eigen::VectorXd& s, const Eigen::VectorXd& ds, const Eigen::VectorXd& z,
+                                 const Eigen::VectorXd& dz) const {
+  if (threads_ < 2 || degree_ < kParallelRows) return std::min(stepLength(s, ds), stepLength(z, dz));
+  double alphaZ = 0.0;
+  std::thread other([&] { alphaZ = stepLength(z, dz); });
+  const double alphaS = stepLength(s, ds);
+  other.join();
+  return std::min(alphaS, alphaZ);
 }
 
 void CompositeCone::setIdentityScaling() {

@@ -41,6 +41,11 @@ class CompositeCone {
   /// Largest alpha with s + alpha ds and z + alpha dz in K.
   double stepLength(const Eigen::VectorXd& s, const Eigen::VectorXd& ds, const Eigen::VectorXd& z,
                     const Eigen::VectorXd& dz) const;
+  /// Largest alpha with x + alpha dx in K.
+  double stepLength(const Eigen::VectorXd& x, const Eigen::VectorXd& dx) const;
+  /// Threads (1 or 2) for the step lengths of programs of at least kParallelRows rows.
+  void setThreads(int threads) { threads_ = threads; }
+  static constexpr int kParallelRows = 1 << 18;
 
   void setIdentityScaling();
   bool updateScaling(const Eigen::VectorXd& s, const Eigen::VectorXd& z, double rho);
@@ -74,6 +79,7 @@ class CompositeCone {
 
   int rows_ = 0;
   int degree_ = 0;
+  int threads_ = 1;
   std::vector<Segment> segments_;
   std::vector<Orthant> orthants_;
   std::vector<SecondOrderCone> socs_;

@@ -109,6 +109,7 @@ SolveInfo InteriorPointSolver::run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::Ve
   const int m = kkt.rows();
   kkt.prepare(info);
   kkt.buildCones(cones_);
+  cones_.setThreads(factorisationThreads(settings_.threads));
   s.setZero(m);
   z.setZero(m);
   for (Eigen::VectorXd* v : {&ds_, &dz_, &d_, &keepDs_, &keepDz_, &keepD_, &bestS_, &bestZ_}) v->setZero(m);

@@ -1,6 +1,7 @@
 // The orthant on its own: its Nesterov-Todd scaling and Jordan algebra are elementwise, and every operation
 // of the Cone seam must equal its general definition (W = diag(sqrt(s/z)), lambda = sqrt(s z)).
 #include "solver/Orthant.hpp"
+#include "solver/CompositeCone.hpp"
 
 #include "util/Packing.hpp"
 
@@ -118,6 +119,31 @@ TEST(Orthant, ReducedBlocksAddedByPositionRangesEqualOnePass) {
     first += nr;
   }
   for (int p = 0; p < positions; ++p) EXPECT_EQ(one[p], split[p]) << p;
+}
+
+// The step to the boundary of a large program on two threads (s on one, z on the other) is the one-thread
+// step exactly, whichever of s and z limits it.
+TEST(Orthant, TwoThreadsFindTheSameStepLength) {
+  const int rows = CompositeCone::kParallelRows + 1000;
+  CompositeCone one, two;
+  one.buildOrthant(rows);
+  two.buildOrthant(rows);
+  two.setThreads(2);
+  Eigen::VectorXd s(rows), ds(rows), z(rows), dz(rows);
+  for (int r = 0; r < rows; ++r) {
+    s[r] = 1.0 + 0.5 * std::sin(0.1 * r);
+    z[r] = 1.0 + 0.5 * std::cos(0.3 * r);
+    ds[r] = std::sin(1.7 * r);
+    dz[r] = std::cos(2.9 * r);
+  }
+  for (double scale : {1.0, 3.0, 0.2}) {
+    const Eigen::VectorXd dzScaled = scale * dz;
+    const double a = one.stepLength(s, ds, z, dzScaled), b = two.stepLength(s, ds, z, dzScaled);
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(a, std::min(one.stepLength(s, ds), one.stepLength(z, dzScaled)));
+    EXPECT_GT(a, 0.0);
+    EXPECT_LT(a, std::numeric_limits<double>::infinity());
+  }
 }
 
 }  // namespace
