@@ -46,16 +46,18 @@ int openblas_get_num_threads() __attribute__((weak));
 namespace gcd {
 namespace {
 
-// v = n zeros in the storage v has when it fits, else in new storage a quarter larger than n. From step to
+// v sized n in the storage v has when it fits, else in new storage a quarter larger than n. From step to
 // step a contact pattern's factor changes size by a few per cent; storage mapped afresh costs a page fault
 // per 4 kB page at its first touch (≈ 8 µs each on this project's virtual machine: 0.13 s for the 65 MB
-// factor of 26,000 discs), where zeroing storage already touched costs a few milliseconds.
+// factor of 26,000 discs). The entries kept are not cleared: every buffer sized here (the factor, the fronts,
+// the update stack) is written before it is read (a front is cleared node by node in factorNodes), and
+// clearing the 360 MB factor of 100,000 discs at every analysis cost ≈ 0.1 s.
 void assignKeepingStorage(std::vector<double>& v, size_t n) {
   if (n > v.capacity()) {
     std::vector<double>().swap(v);  // the old storage freed first
     v.reserve(n + n / 4);
   }
-  v.assign(n, 0.0);
+  v.resize(n);
 }
 
 constexpr double kPivotFloor = 1e-12;  // relative to the largest entry of the pivot's column in the front
