@@ -9,7 +9,9 @@
 // refinement); the symbolic analysis is done once per sparsity pattern and reused while it stays the same.
 // No allocation inside the iteration loop: every workspace array is sized before it (tested in
 // AllocationTest; the linear solver's own calls may allocate: CHOLMOD's numeric factorisation of the K it
-// is handed already permuted copies nothing, KLU's refactorisation allocates nothing).
+// is handed already permuted copies nothing, KLU's refactorisation allocates nothing). With two threads, a
+// large program's shared operations (factorisations, products, assembly, step lengths) each start a
+// std::thread, whose state is allocated; one thread allocates nothing.
 #pragma once
 
 #include "solver/CompositeCone.hpp"
