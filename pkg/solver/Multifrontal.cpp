@@ -465,12 +465,12 @@ class Multifrontal final : public LinearSolver {
     }
   }
 
-  // A non-finite entry of K fails the factorisation here, once. With finite entries a non-finite factor
-  // entry (an overflow) cannot go unnoticed: every entry of row i of L (and of column i of U) enters pivot i,
-  // which the pivot tests reject when it is not finite; the Cholesky's diagonal only decreases, so no pivot
-  // becomes +inf.
+  // A non-finite entry of K fails the factorisation where its front is assembled (factorNodes: each entry
+  // of the pattern is placed in exactly one front), on the threads that assemble them. With finite entries a
+  // non-finite factor entry (an overflow) cannot go unnoticed: every entry of row i of L (and of column i of
+  // U) enters pivot i, which the pivot tests reject when it is not finite; the Cholesky's diagonal only
+  // decreases, so no pivot becomes +inf.
   bool numeric(const double* values) {
-    if (!Eigen::Map<const Eigen::VectorXd>(values, pattern_->nnz()).allFinite()) return false;
     const SerialBlas serial;
     if (!parallel_) return factorNodes(phaseNodes_[0], values, front_[0].data());
     bool otherOk = true;
@@ -491,7 +491,13 @@ class Multifrontal final : public LinearSolver {
       } else {
         F.setZero();
       }
-      for (int q = entryStart_[J]; q < entryStart_[J + 1]; ++q) f[entryOffset_[q]] += values[entrySource_[q]];
+      double finite = 0.0;  // stays 0 unless an entry is infinite or NaN (x * 0)
+      for (int q = entryStart_[J]; q < entryStart_[J + 1]; ++q) {
+        const double x = values[entrySource_[q]];
+        finite += x * 0.0;
+        f[entryOffset_[q]] += x;
+      }
+      if (!(finite == 0.0)) return false;
       for (int c = childStart_[J]; c < childStart_[J + 1]; ++c) {
         const int C = children_[c];
         const int mC = static_cast<int>(updateRows(C));
