@@ -83,11 +83,11 @@ void ContactDynamics::setExport(const std::string& directory, const std::string&
 
 StepResult ContactDynamics::step(const Scene& scene) {
   return takeStep(
-      scene, settings_, export_, splitMemory_, [this](const Scene& s) { return stepOnce(s); },
+      scene, settings_, export_, splitMemory_, [this](const Scene& s, bool last) { return stepOnce(s, last); },
       &ContactDynamics::apply);
 }
 
-StepResult ContactDynamics::stepOnce(const Scene& scene) {
+StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
   const auto t0 = Clock::now();
   const StepSettings& s = settings_;
   validateScene(scene);
@@ -111,7 +111,7 @@ StepResult ContactDynamics::stepOnce(const Scene& scene) {
       [&] {
         if (export_.active())
           as.forceForm ? writeProblem(export_.nextPath(), lcp_, s.solver) : writeProblem(export_.nextPath(), conic_, s.solver);
-        return as.forceForm ? solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams)
+        return as.forceForm ? solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams, last)
                             : solver_->solve(conic_, conicSolution_);
       },
       [&]() -> const Eigen::VectorXd& { return solvedUnknowns(as); },

@@ -53,7 +53,9 @@ class ContactDynamics {
   void setExport(const std::string& directory, const std::string& stem);
 
  private:
-  StepResult stepOnce(const Scene& scene);
+  /// `last`: an AlmostSolved result will be accepted as it is (not split further), and so is released too
+  /// (StepSettings::releaseJams).
+  StepResult stepOnce(const Scene& scene, bool last);
   int addMissedContacts(const Scene& scene, const StepAssembly& as, StepResult& result, bool add);
   /// Unknowns of the last solve (scaled).
   const Eigen::VectorXd& solvedUnknowns(const StepAssembly& as) const;

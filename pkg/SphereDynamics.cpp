@@ -71,11 +71,11 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
 
 SphereStepResult SphereDynamics::step(const SphereScene& scene) {
   return takeStep(
-      scene, settings_, export_, splitMemory_, [this](const SphereScene& s) { return stepOnce(s); },
+      scene, settings_, export_, splitMemory_, [this](const SphereScene& s, bool last) { return stepOnce(s, last); },
       &SphereDynamics::apply);
 }
 
-SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene) {
+SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
   const auto t0 = Clock::now();
   const StepSettings& s = settings_;
   validateScene(scene);
@@ -100,7 +100,7 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene) {
         if (export_.active())
           as.forceForm ? writeProblem(export_.nextPath(), lcp_, s.solver)
                        : writeProblem(export_.nextPath(), problem_, s.solver);
-        return as.forceForm ? solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams)
+        return as.forceForm ? solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams, last)
                             : solver_->solve(problem_, solution_);
       },
       [&]() -> const Eigen::VectorXd& { return unknowns(as); },

@@ -47,7 +47,9 @@ class SphereDynamics {
   void setExport(const std::string& directory, const std::string& stem);
 
  private:
-  SphereStepResult stepOnce(const SphereScene& scene);
+  /// `last`: an AlmostSolved result will be accepted as it is (not split further), and so is released too
+  /// (StepSettings::releaseJams).
+  SphereStepResult stepOnce(const SphereScene& scene, bool last);
   int addMissedContacts(const SphereScene& scene, const SphereAssembly& as, SphereStepResult& result, bool add);
   /// The scaled unknowns of the last solve (of the conic program or of the force form).
   const Eigen::VectorXd& unknowns(const SphereAssembly& as) const { return as.forceForm ? lcpSolution_.y : solution_.y; }

@@ -103,9 +103,10 @@ Result splitStep(const Scene& scene, double dt, int maxSplits, int looseLevels, 
   // Advances `work` by h, in halves (recursively, down to maxSplits levels) where a solve does not converge;
   // an AlmostSolved substep above looseLevels is tried in halves too and kept unless they do better.
   const auto advance = [&](auto&& self, double h, int depth) -> bool {
-    Result r = stepOnce(work, h);
+    const bool splitsLoose = depth < looseLevels && depth < maxSplits;  // an AlmostSolved r is tried in halves
+    Result r = stepOnce(work, h, !splitsLoose);
     cost.accumulateCost(r.solve);
-    const bool loose = r.solve.status == SolverStatus::AlmostSolved && depth < looseLevels && depth < maxSplits;
+    const bool loose = r.solve.status == SolverStatus::AlmostSolved && splitsLoose;
     if (r.solved() && !loose) {
       accept(std::move(r));
       return true;
@@ -175,9 +176,9 @@ auto takeStep(const Scene& scene, StepSettings& settings, ProblemExport& exporte
     double dt;
     ~RestoreDt() { s.dt = dt; }
   } restore{settings, dt};
-  const auto stepOnceWith = [&](const Scene& work, double h) {
+  const auto stepOnceWith = [&](const Scene& work, double h, bool last) {
     settings.dt = h;
-    return stepOnce(work);
+    return stepOnce(work, last);
   };
   // Ends a step: a dynamic step split further than it started sets the memory.
   const auto remember = [&](auto&& r, int startSubsteps) {
@@ -189,11 +190,11 @@ auto takeStep(const Scene& scene, StepSettings& settings, ProblemExport& exporte
     // As many levels of splitting below the halves as below a whole step: without the extra level the
     // 25-step Coulomb column ended a fifth of its steps almost solved (N = 2, 3), with it none (N = 3).
     --memory.halvesLeft;
-    return remember(splitStep(scene, dt, settings.maxSplits + 1, looseLevels + 1, decltype(stepOnce(scene)){}, false,
+    return remember(splitStep(scene, dt, settings.maxSplits + 1, looseLevels + 1, decltype(stepOnce(scene, false)){}, false,
                               stepOnceWith, apply, t0),
                     2);
   }
-  auto first = stepOnce(scene);
+  auto first = stepOnce(scene, looseLevels == 0);  // last: an AlmostSolved whole step is accepted as it is
   const bool loose = first.solve.status == SolverStatus::AlmostSolved && looseLevels > 0;
   if (!loose && (first.solved() || settings.maxSplits == 0 || !splittable(first.solve.status))) return first;
   return remember(splitStep(scene, dt, settings.maxSplits, looseLevels, std::move(first), true, stepOnceWith, apply,

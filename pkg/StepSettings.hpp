@@ -84,7 +84,9 @@ struct StepSettings {
   /// default): every step first tried whole. Range [0, 1000].
   int halvesAfterSplit = 0;
   /// Non-associated dynamic steps with the tangential spring: a solve that fails (stalled or out of
-  /// iterations above acceptableTolerance) is solved again with the springs of its jammed contacts (a
+  /// iterations above acceptableTolerance), or ends AlmostSolved where the step driver would accept it as it
+  /// is (at the last splitAlmostSolved level, or with splitAlmostSolved = 0), is solved again with the
+  /// springs of its jammed contacts (a
   /// complementarity pair collapsed below 10^-3 of the mean, at most 1 % of the contacts) three times softer,
   /// up to this many rounds, each kept only if it solves the step or lowers its residual
   /// (solver/JamRelease.hpp; the contacts softened are counted in the step log, softenedContacts). Before

@@ -36,9 +36,10 @@ std::vector<int> jammedBlocks(const LcpProblem& pb, const LcpSolution& sol) {
 
 namespace {
 
-// A solve that failed: stalled or out of iterations above the acceptable tolerance (an AlmostSolved step is
-// taken in halves instead, StepSettings::splitAlmostSolved: on the 1,500-disc column, releasing those too
-// took 60.5 / 42.2 / 31.1 iterations per step at 25 / 50 / 100 steps against 56.7 / 39.4 / 30.6).
+// A solve that failed: stalled or out of iterations above the acceptable tolerance. An AlmostSolved one is
+// released only at the driver's last level (almostSolvedToo); above it, it is taken in halves instead
+// (StepSettings::splitAlmostSolved: on the 1,500-disc column, releasing every AlmostSolved solve took 60.5 /
+// 42.2 / 31.1 iterations per step at 25 / 50 / 100 steps against 56.7 / 39.4 / 30.6).
 bool failed(SolverStatus s) { return s == SolverStatus::Stalled || s == SolverStatus::MaxIterations; }
 
 }  // namespace
@@ -53,19 +54,23 @@ void softenSpring(LcpProblem& pb, Eigen::VectorXd& springOffset, int b, double f
 }
 
 SolveInfo solveReleasingJams(InteriorPointSolver& solver, LcpProblem& pb, Eigen::VectorXd& springOffset,
-                             LcpSolution& sol, int rounds) {
+                             LcpSolution& sol, int rounds, bool almostSolvedToo) {
   SolveInfo info = solver.solve(pb, sol);
   if (springOffset.size() != pb.forces()) return info;
   const int cap = std::max(kJamMinimum, static_cast<int>(kJamFraction * pb.blocks()));
-  for (int round = 0; round < rounds && failed(info.status); ++round) {
+  const auto retry = [&](SolverStatus s) {
+    return failed(s) || (almostSolvedToo && s == SolverStatus::AlmostSolved);
+  };
+  for (int round = 0; round < rounds && retry(info.status); ++round) {
     const std::vector<int> jammed = jammedBlocks(pb, sol);
     if (jammed.empty() || static_cast<int>(jammed.size()) > cap) break;
     const Eigen::VectorXd c = pb.c, compliance = pb.compliance, offset = springOffset;
     const LcpSolution before = sol;
     for (int b : jammed) softenSpring(pb, springOffset, b, kJamSoftening);
     SolveInfo again = solver.solve(pb, sol);
-    const bool better = again.status == SolverStatus::Solved || again.status == SolverStatus::AlmostSolved ||
-                        (failed(again.status) && again.residual < info.residual);
+    const bool better = again.status == SolverStatus::Solved ||
+                        (again.status == SolverStatus::AlmostSolved && failed(info.status)) ||
+                        (again.status == info.status && again.residual < info.residual);
     if (!better) {
       info.accumulateCost(again);
       pb.c = c;

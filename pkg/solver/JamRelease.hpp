@@ -48,7 +48,9 @@ void softenSpring(LcpProblem& pb, Eigen::VectorXd& springOffset, int block, doub
 /// end. Returns the kept
 /// solve's statistics with the cost of every solve, softenedContacts counting the contacts softened in the
 /// kept rounds.
+/// With `almostSolvedToo` an AlmostSolved solve is released the same way (the step driver's last level:
+/// StepSettings::releaseJams).
 SolveInfo solveReleasingJams(InteriorPointSolver& solver, LcpProblem& pb, Eigen::VectorXd& springOffset,
-                             LcpSolution& sol, int rounds);
+                             LcpSolution& sol, int rounds, bool almostSolvedToo = false);
 
 }  // namespace gcd

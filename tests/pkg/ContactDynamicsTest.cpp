@@ -159,7 +159,7 @@ TEST(StepDriver, SplitStepReportsTheAppliedSubstepsAndCountsEveryAttempt) {
   const Clocked scene;
   const Result whole = attempt(0.0, 1.0);
   const Result r = splitStep(
-      scene, 1.0, 2, 0, whole, true, [&](const Clocked& s, double h) { return attempt(s.t, h); },
+      scene, 1.0, 2, 0, whole, true, [&](const Clocked& s, double h, bool) { return attempt(s.t, h); },
       [](const Result& res, Clocked& s) { s.t = res.t; }, Clock::now());
   EXPECT_EQ(r.solve.status, SolverStatus::Solved);
   EXPECT_DOUBLE_EQ(r.solve.residual, 3e-7);
@@ -175,7 +175,8 @@ TEST(StepDriver, SplitStepReportsTheAppliedSubstepsAndCountsEveryAttempt) {
 // cost added; splitAlmostSolved = 0, and the static limit (where halves would change the dilation), accept it
 // as it is.
 TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) {
-  const auto run = [](double firstHalfResidual, int splitAlmostSolved, StepMode mode = StepMode::Dynamic) {
+  std::vector<bool> lasts;
+  const auto run = [&](double firstHalfResidual, int splitAlmostSolved, StepMode mode = StepMode::Dynamic) {
     StepSettings settings;
     settings.mode = mode;
     settings.dt = 1.0;
@@ -183,7 +184,9 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
     settings.splitAlmostSolved = splitAlmostSolved;
     ProblemExport exporter;
     SplitMemory memory;
-    const auto stepOnce = [&](const Clocked& s) {
+    lasts.clear();
+    const auto stepOnce = [&](const Clocked& s, bool last) {
+      lasts.push_back(last);  // the driver says which attempts are accepted as they are if AlmostSolved
       Result r;
       r.solve.iterations = 10;
       r.t = s.t + settings.dt;
@@ -203,6 +206,7 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
   EXPECT_EQ(better.solve.iterations, 3 * 10);
   EXPECT_DOUBLE_EQ(better.t, 1.0);
 
+  EXPECT_EQ(lasts, (std::vector<bool>{false, true, true}));  // the halves are the last level
   const Result worse = run(8e-5, 1);  // the first half is AlmostSolved too, at the last level it may split
   EXPECT_EQ(worse.solve.status, SolverStatus::AlmostSolved);
   EXPECT_DOUBLE_EQ(worse.solve.residual, 5e-5);
@@ -213,10 +217,12 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
   const Result deeper = run(8e-5, 2);  // that half is split again: quarters at 2e-7 (t > 0) and 8e-5
   EXPECT_EQ(deeper.solve.status, SolverStatus::AlmostSolved);
   EXPECT_EQ(deeper.solve.iterations, 5 * 10);  // whole, first half, its two quarters, second half
+  EXPECT_EQ(lasts, (std::vector<bool>{false, false, true, true, false}));  // the quarters are the last level
 
   const Result asIs = run(4e-7, 0);
   EXPECT_EQ(asIs.solve.status, SolverStatus::AlmostSolved);
   EXPECT_EQ(asIs.solve.iterations, 10);
+  EXPECT_EQ(lasts, std::vector<bool>{true});  // accepted as it is: the whole step is the last level
   // The first half of a failed step is AlmostSolved, its quarters stall: the half stands (no failure).
   {
     StepSettings settings;
@@ -225,7 +231,7 @@ TEST(StepDriver, AlmostSolvedStepIsTakenInHalvesAndKeptUnlessTheHalvesDoBetter) 
     settings.splitAlmostSolved = 2;
     ProblemExport exporter;
     SplitMemory memory;
-    const auto stepOnce = [&](const Clocked& s) {
+    const auto stepOnce = [&](const Clocked& s, bool) {
       Result r;
       r.solve.iterations = 10;
       r.t = s.t + settings.dt;
@@ -266,7 +272,7 @@ TEST(StepDriver, HalvesAfterSplitStartsTheNextStepsInHalves) {
     ProblemExport exporter;
     SplitMemory memory;
     int step = 0;
-    const auto stepOnce = [&](const Clocked& s) {
+    const auto stepOnce = [&](const Clocked& s, bool) {
       Result r;
       r.solve.iterations = settings.dt == 1.0 ? 30 : 10;
       r.t = s.t + settings.dt;
