@@ -1,9 +1,9 @@
 #include "solver/BlockProducts.hpp"
 
 #include "solver/BlockAlgebra.hpp"
+#include "util/TwoThreads.hpp"
 
 #include <algorithm>
-#include <thread>
 
 namespace gcd {
 
@@ -60,10 +60,9 @@ void BlockProducts::multiply(const Eigen::VectorXd& y, Eigen::VectorXd& out) con
     return;
   }
   out.resize(start_->back());
-  std::thread other(
-      [&] { blockMultiplyRows(splitBlock_, blocks_, *start_, *dofStart_, *dofs_, *valueStart_, *values_, y, out); });
-  blockMultiplyRows(0, splitBlock_, *start_, *dofStart_, *dofs_, *valueStart_, *values_, y, out);
-  other.join();
+  onTwoThreads(
+      [&] { blockMultiplyRows(splitBlock_, blocks_, *start_, *dofStart_, *dofs_, *valueStart_, *values_, y, out); },
+      [&] { blockMultiplyRows(0, splitBlock_, *start_, *dofStart_, *dofs_, *valueStart_, *values_, y, out); });
 }
 
 // Column j of the result gets its entries' products one by one, in the serial product's order (which skips
@@ -91,9 +90,8 @@ void BlockProducts::transpose(const Eigen::VectorXd& x, Eigen::VectorXd& out) co
     return;
   }
   const int n = static_cast<int>(colStart_.size()) - 1;
-  std::thread other([&] { gatherColumns<Sign>(splitColumn_, n, x, out); });
-  gatherColumns<Sign>(0, splitColumn_, x, out);
-  other.join();
+  onTwoThreads([&] { gatherColumns<Sign>(splitColumn_, n, x, out); },
+               [&] { gatherColumns<Sign>(0, splitColumn_, x, out); });
 }
 
 template void BlockProducts::transpose<+1>(const Eigen::VectorXd&, Eigen::VectorXd&) const;

@@ -1,8 +1,9 @@
 #include "solver/CompositeCone.hpp"
 
+#include "util/TwoThreads.hpp"
+
 #include <algorithm>
 #include <limits>
-#include <thread>
 #include <stdexcept>
 #include <string>
 
@@ -116,10 +117,8 @@ double CompositeCone::stepLength(const Eigen::VectorXd& x, const Eigen::VectorXd
 double CompositeCone::stepLength(const Eigen::VectorXd& s, const Eigen::VectorXd& ds, const Eigen::VectorXd& z,
                                  const Eigen::VectorXd& dz) const {
   if (threads_ < 2 || degree_ < kParallelRows) return std::min(stepLength(s, ds), stepLength(z, dz));
-  double alphaZ = 0.0;
-  std::thread other([&] { alphaZ = stepLength(z, dz); });
-  const double alphaS = stepLength(s, ds);
-  other.join();
+  double alphaS = 0.0, alphaZ = 0.0;
+  onTwoThreads([&] { alphaZ = stepLength(z, dz); }, [&] { alphaS = stepLength(s, ds); });
   return std::min(alphaS, alphaZ);
 }
 

@@ -1,9 +1,10 @@
 #include "solver/ConicKkt.hpp"
 
+#include "util/TwoThreads.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
 
 namespace gcd {
 namespace {
@@ -66,23 +67,25 @@ void ConicKkt::prepare(SolveInfo& info) {
 void ConicKkt::assemble(const CompositeCone& cones, const Eigen::VectorXd*, const Eigen::VectorXd*) {
   const ConicProblem& pb = *pb_;
   K_.setHessian(pb.H, pb.Hupper);
+  // Every block's terms; `within`: only those at K positions in [lo, hi) (orthants only).
+  const auto addBlocks = [&](bool within, int lo, int hi) {
+    for (int b = 0; b < pb.blocks(); ++b) {
+      const double* a = &pb.values[pb.valueStart[b]];
+      const int rows = pb.rowStart[b + 1] - pb.rowStart[b], nd = pb.dofStart[b + 1] - pb.dofStart[b];
+      if (within)
+        cones.addReducedWithin(b, a, rows, nd, K_.values(), K_.blockMap(b), lo, hi);
+      else
+        cones.addReduced(b, a, rows, nd, K_.values(), K_.blockMap(b));
+    }
+  };
   if (A_.parallel() && cones.orthantOnly()) {
     // Two threads, each over every block but for the entries of its half of K's values: each entry gets the
     // same terms in the same order as with one thread (tested). Measured with two threads, alternated with
     // the serial assembly: 100,000 discs 0.28 s less per step (29 assemblies), 64,000 discs 0.07 s.
     const int nnz = static_cast<int>(K_.pattern().nnz()), half = nnz / 2;
-    const auto part = [&](int lo, int hi) {
-      for (int b = 0; b < pb.blocks(); ++b)
-        cones.addReducedWithin(b, &pb.values[pb.valueStart[b]], pb.rowStart[b + 1] - pb.rowStart[b],
-                               pb.dofStart[b + 1] - pb.dofStart[b], K_.values(), K_.blockMap(b), lo, hi);
-    };
-    std::thread other([&] { part(half, nnz); });
-    part(0, half);
-    other.join();
+    onTwoThreads([&] { addBlocks(true, half, nnz); }, [&] { addBlocks(true, 0, half); });
   } else {
-    for (int b = 0; b < pb.blocks(); ++b)
-      cones.addReduced(b, &pb.values[pb.valueStart[b]], pb.rowStart[b + 1] - pb.rowStart[b],
-                       pb.dofStart[b + 1] - pb.dofStart[b], K_.values(), K_.blockMap(b));
+    addBlocks(false, 0, 0);
   }
   // Relative to each diagonal entry: near the solution K's diagonal spans up to eighteen orders of magnitude
   // (inertia against contact terms up to 1 / rho), and a shift relative to the mean diagonal is then larger

@@ -18,6 +18,7 @@
 // supernodal Cholesky does in many small calls on 2D contact graphs. The solves are BLAS-2 per supernode.
 #include "solver/CholmodSettings.hpp"
 #include "solver/LinearSolver.hpp"
+#include "util/TwoThreads.hpp"
 
 #include <Eigen/Core>
 #include <cholmod.h>
@@ -25,7 +26,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -156,18 +156,14 @@ class Multifrontal final : public LinearSolver {
     } else {
       // Forward: the two subtrees side by side, their contributions to the top's rows kept apart and added
       // after; then the top. Back: the top, then the two subtrees side by side (they only read the top).
-      std::thread other([this] { forwardPhase(1, 1, true); });
-      forwardPhase(0, 0, true);
-      other.join();
+      onTwoThreads([this] { forwardPhase(1, 1, true); }, [this] { forwardPhase(0, 0, true); });
       for (int r : topRows_) {
         t_[r] -= topSum_[0][r] + topSum_[1][r];
         topSum_[0][r] = topSum_[1][r] = 0.0;
       }
       forwardPhase(2, 0, false);
       backwardPhase(2, 0);
-      std::thread back([this] { backwardPhase(1, 1); });
-      backwardPhase(0, 0);
-      back.join();
+      onTwoThreads([this] { backwardPhase(1, 1); }, [this] { backwardPhase(0, 0); });
     }
     for (int k = 0; k < n_; ++k) x[perm_[k]] = t_[k];  // b is read already: x may alias it
   }
@@ -473,10 +469,9 @@ class Multifrontal final : public LinearSolver {
   bool numeric(const double* values) {
     const SerialBlas serial;
     if (!parallel_) return factorNodes(phaseNodes_[0], values, front_[0].data());
-    bool otherOk = true;
-    std::thread other([&] { otherOk = factorNodes(phaseNodes_[1], values, front_[1].data()); });
-    const bool ok = factorNodes(phaseNodes_[0], values, front_[0].data());
-    other.join();
+    bool ok = true, otherOk = true;
+    onTwoThreads([&] { otherOk = factorNodes(phaseNodes_[1], values, front_[1].data()); },
+                 [&] { ok = factorNodes(phaseNodes_[0], values, front_[0].data()); });
     return ok && otherOk && factorNodes(phaseNodes_[2], values, front_[0].data());
   }
 
