@@ -448,17 +448,25 @@ class Multifrontal final : public LinearSolver {
     for (int j = 0; j < n_; ++j)
       for (int e = p.colPtr[j]; e < p.colPtr[j + 1]; ++e) colOf[e] = j;
     for (int J = 0; J < ns; ++J) {
-      const int nr = pi_[J + 1] - pi_[J];
+      const int nr = pi_[J + 1] - pi_[J], nc = super_[J + 1] - super_[J];
       for (int i = pi_[J]; i < pi_[J + 1]; ++i) where[s_[i]] = i - pi_[J];
       for (int q = entryStart_[J]; q < entryStart_[J + 1]; ++q) {
         const int e = entrySource_[q];
         int r = where[inverse[p.rowIdx[e]]], c = where[inverse[colOf[e]]];
         if (r < 0 || c < 0) throw std::runtime_error("an entry outside its supernode's front");
         if (symmetric_ && r < c) std::swap(r, c);  // the front's lower triangle
-        entryOffset_[q] = r + c * nr;
+        entryOffset_[q] = symmetric_ ? splitOffset(r, c, nr, nc) : r + c * nr;
       }
       for (int i = pi_[J]; i < pi_[J + 1]; ++i) where[s_[i]] = -1;
     }
+  }
+
+  // The Cholesky's front in two parts (factorNodes): its columns [F11; F21] in place in the factor's storage
+  // (offsets below nr nc, leading dimension nr) and the update block F22 in the thread's front buffer
+  // (offsets from nr nc on, leading dimension m = nr - nc). r >= c.
+  static int splitOffset(int r, int c, int nr, int nc) {
+    if (c < nc) return r + c * nr;
+    return nr * nc + (r - nc) + (c - nc) * (nr - nc);
   }
 
   // A non-finite entry of K fails the factorisation where its front is assembled (factorNodes: each entry
@@ -475,45 +483,86 @@ class Multifrontal final : public LinearSolver {
     return ok && otherOk && factorNodes(phaseNodes_[2], values, front_[0].data());
   }
 
-  // The supernodes `nodes` (in postorder), each front assembled in `front`.
+  // The supernodes `nodes` (in postorder), each front assembled in `front` (the LU's; the Cholesky's in
+  // choleskyNodes).
   bool factorNodes(const std::vector<int>& nodes, const double* values, double* front) {
+    if (symmetric_) return choleskyNodes(nodes, values, front);
     for (int J : nodes) {
       const int nc = super_[J + 1] - super_[J], nr = pi_[J + 1] - pi_[J], m = nr - nc;
       MatrixMap F(front, nr, nr);
       double* f = front;
-      if (symmetric_) {  // only the lower triangle is read
-        for (int j = 0; j < nr; ++j) std::fill(f + static_cast<long>(j) * nr + j, f + static_cast<long>(j + 1) * nr, 0.0);
-      } else {
-        F.setZero();
-      }
-      double finite = 0.0;  // stays 0 unless an entry is infinite or NaN (x * 0)
-      for (int q = entryStart_[J]; q < entryStart_[J + 1]; ++q) {
-        const double x = values[entrySource_[q]];
-        finite += x * 0.0;
-        f[entryOffset_[q]] += x;
-      }
-      if (!(finite == 0.0)) return false;
-      for (int c = childStart_[J]; c < childStart_[J + 1]; ++c) {
-        const int C = children_[c];
-        const int mC = static_cast<int>(updateRows(C));
-        const int* rel = &rel_[relStart_[C]];
-        const double* u = &updates_[updateAt_[C]];
-        for (int jj = 0; jj < mC; ++jj) {
-          double* col = f + static_cast<long>(rel[jj]) * nr;
-          for (int ii = symmetric_ ? jj : 0; ii < mC; ++ii) col[rel[ii]] += u[ii + static_cast<long>(jj) * mC];
-        }
-      }
-      if (!(symmetric_ ? partialCholesky(f, nr, nc) : partialFactor(f, nr, nc))) return false;
+      F.setZero();
+      if (!assemble(J, values, false, [f](long at) -> double& { return f[at]; },
+                    [f, nr](int c) { return FrontColumn{f + static_cast<long>(c) * nr, 0}; }))
+        return false;
+      if (!partialFactor(f, nr, nc)) return false;
       if (m > 0) {
         double* u = &updates_[updateAt_[J]];
         const double* f22 = f + nc + static_cast<long>(nc) * nr;
-        for (int j = 0; j < m; ++j)  // the lower triangle only, for the Cholesky
-          std::copy(f22 + static_cast<long>(j) * nr + (symmetric_ ? j : 0), f22 + static_cast<long>(j) * nr + m,
-                    u + static_cast<long>(j) * m + (symmetric_ ? j : 0));
+        for (int j = 0; j < m; ++j)
+          std::copy(f22 + static_cast<long>(j) * nr, f22 + static_cast<long>(j) * nr + m, u + static_cast<long>(j) * m);
       }
       double* out = &lu_[luStart_[J]];
       MatrixMap(out, nr, nc) = F.leftCols(nc);
-      if (!symmetric_ && m > 0) MatrixMap(out + static_cast<long>(nr) * nc, nc, m) = F.topRightCorner(nc, m);
+      if (m > 0) MatrixMap(out + static_cast<long>(nr) * nc, nc, m) = F.topRightCorner(nc, m);
+    }
+    return true;
+  }
+
+  // A front's column c: its entry in the front's row r at at[r - firstRow] (r >= firstRow).
+  struct FrontColumn {
+    double* at;
+    int firstRow;
+  };
+
+  // Adds supernode J's entries of K (entry(offset): the front's entry at a pattern offset, entries()) and its
+  // children's update matrices (column(c): the front's column c; their lower triangles only when `lower`)
+  // into its zeroed front. false: a non-finite entry.
+  template <class Entry, class Column>
+  bool assemble(int J, const double* values, bool lower, const Entry& entry, const Column& column) const {
+    double finite = 0.0;  // stays 0 unless an entry is infinite or NaN (x * 0)
+    for (int q = entryStart_[J]; q < entryStart_[J + 1]; ++q) {
+      const double x = values[entrySource_[q]];
+      finite += x * 0.0;
+      entry(entryOffset_[q]) += x;
+    }
+    if (!(finite == 0.0)) return false;
+    for (int c = childStart_[J]; c < childStart_[J + 1]; ++c) {
+      const int C = children_[c];
+      const int mC = static_cast<int>(updateRows(C));
+      const int* rel = &rel_[relStart_[C]];
+      const double* u = &updates_[updateAt_[C]];
+      for (int jj = 0; jj < mC; ++jj) {
+        const FrontColumn col = column(rel[jj]);
+        const double* ucol = u + static_cast<long>(jj) * mC;
+        for (int ii = lower ? jj : 0; ii < mC; ++ii) col.at[rel[ii] - col.firstRow] += ucol[ii];
+      }
+    }
+    return true;
+  }
+
+  // The Cholesky's fronts, each in two parts (splitOffset): the columns [F11; F21] (nr x nc) assembled and
+  // factorised where the factor keeps them, and the update block F22 (m x m) in `front`, from which it is
+  // copied to wait for the parent. Only lower triangles are read and written.
+  bool choleskyNodes(const std::vector<int>& nodes, const double* values, double* front) {
+    for (int J : nodes) {
+      const int nc = super_[J + 1] - super_[J], nr = pi_[J + 1] - pi_[J], m = nr - nc;
+      double* L = &lu_[luStart_[J]];
+      double* S = front;
+      for (int j = 0; j < nc; ++j) std::fill(L + static_cast<long>(j) * nr + j, L + static_cast<long>(j + 1) * nr, 0.0);
+      for (int j = 0; j < m; ++j) std::fill(S + static_cast<long>(j) * m + j, S + static_cast<long>(j + 1) * m, 0.0);
+      const long split = static_cast<long>(nr) * nc;
+      const auto entry = [L, S, split](long at) -> double& { return at < split ? L[at] : S[at - split]; };
+      const auto column = [L, S, nr, nc, m](int c) {
+        return c < nc ? FrontColumn{L + static_cast<long>(c) * nr, 0} : FrontColumn{S + static_cast<long>(c - nc) * m, nc};
+      };
+      if (!assemble(J, values, true, entry, column)) return false;
+      if (!splitCholesky(L, nr, nc, S)) return false;
+      if (m > 0) {
+        double* u = &updates_[updateAt_[J]];
+        for (int j = 0; j < m; ++j)
+          std::copy(S + static_cast<long>(j) * m + j, S + static_cast<long>(j + 1) * m, u + static_cast<long>(j) * m + j);
+      }
     }
     return true;
   }
@@ -554,14 +603,17 @@ class Multifrontal final : public LinearSolver {
     return true;
   }
 
-  // The same for the Cholesky factorisation, on the front's lower triangle: each panel's diagonal block by
-  // loops (a pivot that is not positive: not positive definite), then L21 = F21 L11^{-T} and the trailing
-  // update F22 - L21 L21' (its lower triangle).
-  static bool partialCholesky(double* f, int nr, int nc) {
+  // The same for the Cholesky factorisation of a front in two parts: the columns L = [F11; F21] (nr x nc,
+  // leading dimension nr) and the update block S = F22 (leading dimension m = nr - nc), lower triangles.
+  // Each panel's diagonal block by loops (a pivot that is not positive: not positive definite), then its
+  // rows below, L21 = F21 L11^{-T}, and the update of L's columns to its right; the update block once at the
+  // end, S - L21 L21' with all nc columns in one product.
+  static bool splitCholesky(double* L, int nr, int nc, double* S) {
     const double one = 1.0, minusOne = -1.0;
+    const int m = nr - nc;
     for (int k0 = 0; k0 < nc; k0 += kPanel) {
       const int b = std::min(kPanel, nc - k0);
-      double* d = f + k0 + static_cast<long>(k0) * nr;
+      double* d = L + k0 + static_cast<long>(k0) * nr;
       for (int k = 0; k < b; ++k) {
         double* ck = d + static_cast<long>(k) * nr;
         if (!(ck[k] > 0.0)) return false;
@@ -574,13 +626,16 @@ class Multifrontal final : public LinearSolver {
           for (int i = j; i < b; ++i) cj[i] -= ck[i] * a;
         }
       }
-      const int rest = nr - k0 - b;
+      const int rest = nr - k0 - b, width = nc - k0 - b;  // rows below the panel, L's columns to its right
       if (rest == 0) continue;
       double* below = d + b;
-      double* trailing = d + b + static_cast<long>(b) * nr;
       dtrsm_("R", "L", "T", "N", &rest, &b, &one, d, &nr, below, &nr);
-      dsyrk_("L", "N", &rest, &b, &minusOne, below, &nr, &one, trailing, &nr);
+      if (width == 0) continue;
+      double* trailing = d + b + static_cast<long>(b) * nr;
+      dsyrk_("L", "N", &width, &b, &minusOne, below, &nr, &one, trailing, &nr);
+      if (m > 0) dgemm_("N", "T", &m, &width, &b, &minusOne, below + width, &nr, below, &nr, &one, trailing + width, &nr);
     }
+    if (m > 0) dsyrk_("L", "N", &m, &nc, &minusOne, L + nc, &nr, &one, S, &m);
     return true;
   }
 
