@@ -198,7 +198,10 @@ class ContactDynamicsEngine(wrapper.PyRunner):
         settings = dict(SETTINGS)
         for k, v in kwargs.items():
             settings[k] = _canonical(k, v)
-        wrapper.PyRunner.__init__(self, iterPeriod=1, initRun=True, label=label)
+        # updateGlobals off: YADE's default copies the locals of the function that steps the scene into the
+        # script's globals before each command (a helper's local `gravity` replaced a script's own); the
+        # command needs none of them.
+        wrapper.PyRunner.__init__(self, iterPeriod=1, initRun=True, label=label, updateGlobals=False)
         self.__dict__["_settings"] = settings
         self._updateCommand()
 

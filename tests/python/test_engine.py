@@ -36,6 +36,29 @@ def test_head_on_collision_restitution_and_momentum(O, theta):
     assert O.iter == 1 and O.time == pytest.approx(0.1)
 
 
+def test_stepping_inside_a_function_leaves_the_scripts_globals_alone(O):
+    """YADE's PyRunner, by default (updateGlobals), copies the local variables of the function that steps the
+    scene into the script's globals before its command runs: a helper such as collapse.buildColumn, which
+    steps with a local `gravity = 9.81`, replaced a script's own global `gravity = (0, -9.81, 0)`. The gcd
+    engine's command needs none of the caller's names, so it does not copy them."""
+    import __main__
+
+    def stepsInAFunction():
+        gcdLeakProbe = "a local of the stepping function"  # noqa: F841 (what must not leak)
+        m = material(O)
+        disc(O, (0.0, 0.5), 0.5, m)
+        O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=m))
+        O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0))]
+        O.dt = 0.01
+        O.step()  # in the calling thread, where the caller's frame is the current one (O.run steps in its own)
+        O.step()
+
+    assert not hasattr(__main__, "gcdLeakProbe")
+    stepsInAFunction()
+    assert O.iter == 2 and O.engines[0].status == "solved"
+    assert not hasattr(__main__, "gcdLeakProbe")
+
+
 def test_disc_at_rest_on_floor_carries_its_weight(O):
     m = material(O, friction=0.4)
     a = disc(O, (0.2, 0.5), 0.5, m)
