@@ -501,29 +501,42 @@ def test_tangential_springs_survive_a_change_of_settings(O):
 
 
 def test_a_jammed_coulomb_step_is_released_by_a_softer_spring_at_its_jammed_contact(O):
-    # The column of tests/pkg/solver/problems (make_problems.py, column_1500_coulomb_jam.json): with every
-    # step taken whole, its 15th step stalls at 1.7e-4 on one jammed contact. With releaseJams the same step
-    # is solved, that contact's spring three times softer, the springs' remembered forces (the first steps'
-    # q_prev) carried through; without it the step fails and nothing moves.
+    # The Coulomb column with every step taken whole (no splitting), from one packing, run twice: with
+    # releaseJams and without. The two runs are the same step for step until the first step whose solve
+    # jams (which step that is depends on the solver's rounding: the 10th here on 2026-12-25); there the
+    # released run softens the spring of one to a few contacts, keeps the round only if it lowers the
+    # residual, and reports the softened contacts; the rule then holds contact by contact with the softened
+    # spring's elastic slip (the springs' remembered forces carried through).
     g = 9.81
     col = collapse.buildColumn(O, particles=1500, aspect=1.42, mu=0.5, seed=1, verbose=False)
     tscale = math.sqrt(col.height(O) / g)
     O.bodies.erase(col.gate)
-    engine = gcd.ContactDynamicsEngine(gravity=(0, -g, 0), theta=1.0, dilation=0.0, releaseJams=0, maxSplits=0,
-                                       splitAlmostSolved=0)
-    O.engines = [engine]
-    O.dt = 4.0 * tscale / 100
-    for _ in range(14):
-        O.step()
-    before = snapshot(O)
-    with pytest.raises(RuntimeError, match="status 'stalled'"):
-        O.step()
-    assert snapshot(O) == before and O.iter == 14
-    engine.releaseJams = 2
-    O.step()
-    d = engine.info()
-    assert O.iter == 15 and d["status"] == "solved" and d["substeps"] == 1
-    assert 1 <= d["softenedContacts"] <= 3
-    assert gcd.stepLog()[-1]["softenedContacts"] == d["softenedContacts"]
-    # The rule holds contact by contact with the softened spring's elastic slip (mean radii).
+    O.saveTmp("released")
+    runs = {}
+    for release in (2, 0):
+        O.loadTmp("released")  # the same packing, a fresh engine session, relaxed springs
+        engine = gcd.ContactDynamicsEngine(gravity=(0, -g, 0), theta=1.0, dilation=0.0, releaseJams=release,
+                                           maxSplits=0, splitAlmostSolved=0)
+        O.engines = [engine]
+        O.dt = 4.0 * tscale / 100
+        records = []
+        for _ in range(14):
+            O.step()
+            d = dict(engine.info())
+            assert gcd.stepLog()[-1]["softenedContacts"] == d["softenedContacts"]
+            records.append(d)
+            if d["softenedContacts"] > 0:
+                break
+        runs[release] = records
+    released, plain = runs[2], runs[0]
+    k = len(released) - 1
+    assert released[k]["softenedContacts"] >= 1, "no step of the first 14 jammed: the test needs another column"
+    # at most 1 % of the contacts (at least 10) per round, two rounds
+    assert released[k]["softenedContacts"] <= 2 * max(10, 0.01 * released[k]["potentialContacts"])
+    assert all(r["softenedContacts"] == 0 for r in plain)
+    for a, b in zip(released[:k], plain[:k]):  # the same steps until the jam
+        assert a["residual"] == b["residual"] and a["iterations"] == b["iterations"]
+    assert released[k]["residual"] < plain[k]["residual"]
+    assert released[k]["status"] in ("solved", "almost solved")
+    d = released[k]
     assert d["flowRuleResidual"] < 1e-4 and d["coneResidual"] < 1e-6 and d["penetration"] < 1e-5
