@@ -5,8 +5,9 @@ the command with the scene, and in a fresh process the loaded PyRunner imports g
 settings. Solver workspaces live in this module, keyed by the engine's label, and are dropped whenever
 O.iter does not follow on from the last step (O.loadTmp, O.load, O.reset): no stale state is reused. The
 tangential springs of non-associated sliding (tangentialCompliance) remember the force of each contact from
-the previous step: they are kept when only the settings change, and start relaxed after such a jump (a
-reloaded scene's contacts carry no stored force; their first step stretches the springs again).
+the previous step: they are kept when only the settings change (also when the change follows a step that
+failed: the retry is that step with the springs of the step before), and start relaxed after a jump of
+O.iter (a reloaded scene's contacts carry no stored force; their first step stretches the springs again).
 """
 import json
 
@@ -42,6 +43,7 @@ class _Session:
         self.stepper = _gcd.YadeStepper(settings)
         self.mirror = settings.get("mirrorInteractions", False)
         self.lastIter = None
+        self.holdsSprings = False  # the springs hold the forces of a step taken (here or, carried, before)
         self.log = []
 
 
@@ -54,9 +56,11 @@ def _session(label, key, iteration):
     if s is None or s.key != key or not follows:
         old = s
         s = _Session(key)
-        if old is not None and follows and old.lastIter is not None:
-            # New settings on the same run: the tangential springs keep their forces.
+        if old is not None and follows and old.holdsSprings:
+            # New settings on the same run (also right after a step that failed, whose retry this is): the
+            # tangential springs keep the forces of the last step taken.
             s.stepper.setTangentialForces(old.stepper.tangentialForces())
+            s.holdsSprings = True
         _sessions[label] = s
     return s
 
@@ -97,6 +101,7 @@ def _run(label, key):
             "(tolerance %g); no body was moved. gcd.info(%r) has the diagnostics."
             % (O.iter, d["status"], d["iterations"], d["residual"], json.loads(key)["tolerance"], label), d)
     s.lastIter = O.iter
+    s.holdsSprings = True
     if s.mirror:  # the active contacts as YADE interactions (YadeStepper::mirror)
         s.stepper.mirror(O)
 

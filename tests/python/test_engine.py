@@ -500,6 +500,41 @@ def test_tangential_springs_survive_a_change_of_settings(O):
     assert gcd.stepLog("spring")[-1]["status"] == "solved"
 
 
+def test_the_springs_survive_a_failed_step_and_a_change_of_settings(O):
+    """After a step that fails, the usual recovery is to change a setting and step again: the tangential
+    springs must keep the forces of the last step that was taken (a change of settings starts a new solver
+    session), so that the retried step is the one an engine with those settings from the start would take."""
+    def build():
+        O.reset()
+        m = material(O, friction=0.5)
+        for k in range(3):
+            disc(O, (0.5 + 1.0 * k, 0.5), 0.5, m)
+        disc(O, (1.0, 0.5 + math.sqrt(3) / 2), 0.5, m)
+        O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=m))
+        beta = math.radians(15)  # below the friction angle: the contacts stick, their springs loaded
+        engine = gcd.ContactDynamicsEngine(gravity=(9.81 * math.sin(beta), -9.81 * math.cos(beta), 0),
+                                           dilation=0.0, maxSplits=0)
+        O.engines = [engine]
+        O.dt = 0.02
+        return engine
+
+    build()
+    for _ in range(4):
+        O.step()
+    uninterrupted = snapshot(O)
+    engine = build()
+    for _ in range(3):
+        O.step()
+    before = snapshot(O)
+    engine.maxIterations = 1  # the step needs 4: it fails and moves nothing
+    with pytest.raises(RuntimeError, match="max iterations"):
+        O.step()
+    assert snapshot(O) == before and O.iter == 3
+    engine.maxIterations = 50
+    O.step()
+    assert O.iter == 4 and snapshot(O) == uninterrupted
+
+
 def test_a_jammed_coulomb_step_is_released_by_a_softer_spring_at_its_jammed_contact(O):
     # The Coulomb column with every step taken whole (no splitting), from one packing, run twice: with
     # releaseJams and without. The two runs are the same step for step until the first step whose solve
