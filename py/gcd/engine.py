@@ -42,8 +42,7 @@ class _Session:
         settings = json.loads(key)
         self.stepper = _gcd.YadeStepper(settings)
         self.mirror = settings.get("mirrorInteractions", False)
-        self.lastIter = None
-        self.holdsSprings = False  # the springs hold the forces of a step taken (here or, carried, before)
+        self.lastIter = None  # O.iter of the last step taken (a failed one is not), here or in the session before
         self.log = []
 
 
@@ -56,11 +55,11 @@ def _session(label, key, iteration):
     if s is None or s.key != key or not follows:
         old = s
         s = _Session(key)
-        if old is not None and follows and old.holdsSprings:
+        if old is not None and follows and old.lastIter is not None:
             # New settings on the same run (also right after a step that failed, whose retry this is): the
             # tangential springs keep the forces of the last step taken.
             s.stepper.setTangentialForces(old.stepper.tangentialForces())
-            s.holdsSprings = True
+            s.lastIter = old.lastIter
         _sessions[label] = s
     return s
 
@@ -93,15 +92,13 @@ def _run(label, key):
                   "flowRuleResidual": d.get("flowRuleResidual"),
                   "penetration": d.get("penetration"), "coneResidual": d.get("coneResidual"),
                   "seconds": d.get("stepSeconds")})
-    if not solved:
-        s.lastIter = None
+    if not solved:  # O.iter stays: the retry follows on from lastIter as this step did
         _rearm(O, label)
         raise StepError(
             "gcd step at iter %d did not converge: status '%s' after %d iterations, residual %.3g "
             "(tolerance %g); no body was moved. gcd.info(%r) has the diagnostics."
             % (O.iter, d["status"], d["iterations"], d["residual"], json.loads(key)["tolerance"], label), d)
     s.lastIter = O.iter
-    s.holdsSprings = True
     if s.mirror:  # the active contacts as YADE interactions (YadeStepper::mirror)
         s.stepper.mirror(O)
 
