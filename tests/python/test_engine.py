@@ -369,6 +369,42 @@ def test_loadTmp_does_not_reuse_stale_state(O):
     assert snapshot(O) == first
 
 
+def test_loadTmp_after_a_failed_step_does_not_reuse_stale_state(O):
+    # A failed step keeps its session (the retry follows on); going back with O.loadTmp must still start
+    # afresh. The scene is saved with maxIterations = 1, so every step from it fails; run on from it with more,
+    # and a failed step with the saved settings again, a session reused after loadTmp would bring the springs
+    # of the third step to the first and fail differently from a fresh one.
+    m = material(O, friction=0.5)
+    for k in range(3):
+        disc(O, (0.5 + 1.0 * k, 0.5), 0.5, m)
+    disc(O, (1.0, 0.5 + math.sqrt(3) / 2), 0.5, m)
+    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=m))
+    beta = math.radians(15)
+    engine = gcd.ContactDynamicsEngine(gravity=(9.81 * math.sin(beta), -9.81 * math.cos(beta), 0), dilation=0.0,
+                                       maxSplits=0, maxIterations=1)
+    O.engines = [engine]
+    O.dt = 0.02
+    O.saveTmp("start")
+
+    def failedFirstStep():
+        with pytest.raises(RuntimeError, match="max iterations"):
+            O.step()
+        d = gcd.info()  # after loadTmp O.engines[0] is YADE's PyRunner, its label the engine's
+        return d["residual"], d["iterations"]
+
+    fresh = failedFirstStep()
+    O.loadTmp("start")
+    O.engines = [engine]  # the engine object itself, to change its settings
+    engine.maxIterations = 50
+    for _ in range(3):
+        O.step()
+    engine.maxIterations = 1
+    with pytest.raises(RuntimeError, match="max iterations"):
+        O.step()  # its session: maxIterations = 1, the saved settings, and the springs of the third step
+    O.loadTmp("start")
+    assert O.iter == 0 and failedFirstStep() == fresh
+
+
 def test_dilation_selects_non_associated_sliding(O):
     # Quasi-static sliding (paper 3.2) through YADE: the first increment lifts by nu du, not mu du.
     m = material(O, friction=math.atan(0.4))
