@@ -262,6 +262,7 @@ class Multifrontal final : public LinearSolver {
     parent_.assign(ns, -1);
     luStart_.assign(static_cast<size_t>(ns) + 1, 0);
     int maxRows = 1;
+    long maxFront = 1;  // the largest front the thread buffers hold: the LU's whole front, the Cholesky's update block
     for (int J = 0; J < ns; ++J) {
       const int nc = super_[J + 1] - super_[J], nr = pi_[J + 1] - pi_[J];
       for (int k = 0; k < nc; ++k)
@@ -271,9 +272,12 @@ class Multifrontal final : public LinearSolver {
       if (parent_[J] >= 0 && parent_[J] <= J) throw std::runtime_error("supernodes not in postorder");
       luStart_[J + 1] = luStart_[J] + static_cast<long>(nr) * nc + (symmetric_ ? 0L : static_cast<long>(nc) * (nr - nc));
       maxRows = std::max(maxRows, nr);
+      const long held = symmetric_ ? nr - nc : nr;
+      maxFront = std::max(maxFront, held * held);
     }
     assignKeepingStorage(lu_, static_cast<size_t>(luStart_[ns]));
     maxRows_ = maxRows;
+    maxFront_ = maxFront;
     t_.resize(n_);
 
     // The children of each supernode and, for each child, where its update rows sit in the parent's front.
@@ -304,7 +308,7 @@ class Multifrontal final : public LinearSolver {
     planUpdates();
     const int buffers = parallel_ ? 2 : 1;
     for (int b = 0; b < 2; ++b) {
-      assignKeepingStorage(front_[b], b < buffers ? static_cast<size_t>(maxRows_) * maxRows_ : 0);
+      assignKeepingStorage(front_[b], b < buffers ? static_cast<size_t>(maxFront_) : 0);
       work_[b].assign(b < buffers ? maxRows_ : 0, 0.0);
       topSum_[b].assign(parallel_ ? n_ : 0, 0.0);
     }
@@ -650,6 +654,7 @@ class Multifrontal final : public LinearSolver {
   std::vector<char> topColumn_;             // per column: in the top
   std::vector<int> topRows_;                // the top's columns
   int maxRows_ = 1;
+  long maxFront_ = 1;
   cholmod_common common_{};
   const SparsePattern* pattern_ = nullptr;
   int n_ = 0;
