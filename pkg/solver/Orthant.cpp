@@ -27,13 +27,18 @@ void Orthant::shiftByUnit(double* x, double alpha) const { Array(x, size_) += al
 
 void Orthant::floorInterior(double* x, double floor) const { Array(x, size_) = Array(x, size_).max(floor); }
 
-// Without branches, the divisions vectorised (rows move either way at random: a branch per row mispredicted
-// half the time took 6 ns per row at 676,000 rows).
+// The smallest -x/dx over the rows with dx < 0, dividing only at the rows that can beat the smallest so far
+// (their test slackened by 1e-12, so the exact smallest quotient is never skipped: the result is bit for bit
+// the minimum of all the quotients). Few rows pass the test, so its branch is predicted; a branch on the sign
+// of dx alone, taken half the time at random, took 6 ns per row at 676,000 rows; the branchless minimum of
+// all the quotients (Eigen's select) 0.66 ns per row at 7,000 rows and 5.2 ns at 700,000, this loop 0.57 ns
+// at both (random rows, one thread).
 double Orthant::stepLength(const double* x, const double* dx) const {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (size_ == 0) return kInf;
-  const ConstArray xa(x, size_), dxa(dx, size_);
-  return (dxa < 0).select(-xa / dxa, kInf).minCoeff();
+  constexpr double kSlack = 1.0 + 1e-12;
+  double alpha = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < size_; ++i)
+    if ((dx[i] < 0.0) & (x[i] < -alpha * kSlack * dx[i])) alpha = std::min(alpha, -x[i] / dx[i]);
+  return alpha;
 }
 
 void Orthant::setIdentityScaling() {
