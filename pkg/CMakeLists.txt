@@ -29,6 +29,7 @@ add_library(gcd_core STATIC
   solver/Multifrontal.cpp
   solver/UmfpackSolver.cpp
   util/Packing.cpp
+  util/TwoThreads.cpp
   util/SpherePacking.cpp
 )
 target_include_directories(gcd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -23,6 +23,7 @@ add_executable(gcd_core_tests
   pkg/solver/StoredProblemsTest.cpp
   pkg/util/PackingTest.cpp
   pkg/util/SpherePackingTest.cpp
+  pkg/util/TwoThreadsTest.cpp
 )
 target_include_directories(gcd_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/pkg)
 target_link_libraries(gcd_core_tests PRIVATE gcd_core gcd_cholmod GTest::gtest_main nlohmann_json::nlohmann_json)

@@ -10,8 +10,9 @@
 // No allocation inside the iteration loop: every workspace array is sized before it (tested in
 // AllocationTest; the linear solver's own calls may allocate: CHOLMOD's numeric factorisation of the K it
 // is handed already permuted copies nothing, KLU's refactorisation allocates nothing). With two threads, a
-// large program's shared operations (factorisations, products, assembly, step lengths) each start a
-// std::thread, whose state is allocated; one thread allocates nothing.
+// large program's shared operations (factorisations, products, assembly, step lengths) are each handed half
+// to the process's second thread, which is started once and waits between tasks (util/TwoThreads.hpp):
+// that allocates nothing either (tested).
 #pragma once
 
 #include "solver/CompositeCone.hpp"

@@ -62,7 +62,13 @@ void assignKeepingStorage(std::vector<double>& v, size_t n) {
 
 constexpr double kPivotFloor = 1e-12;  // relative to the largest entry of the pivot's column in the front
 constexpr int kPanel = 32;             // columns per panel of a front's partial factorisation
-constexpr double kParallelFlops = 2e7;  // factorisation work below which one thread takes it all
+// Factorisation work below which one thread takes the factorisation and the substitutions. Since the second
+// thread is kept waiting between tasks (util/TwoThreads.hpp) the split pays from about a million flops (its
+// substitutions; the factorisations themselves gain little below ~10^7: two threads' small BLAS calls at
+// once run at about half speed each on this machine): gcd-bench, warm steps, five pairs alternated, 1,500
+// discs (1.4e7 flops) 25.2 -> 23.5 ms per step (median), its substitutions 5.5 -> 3.5 ms; 1,000 discs 15.0 ->
+// 14.2 ms. With a thread started per task the split paid only from 2e7 flops.
+constexpr double kParallelFlops = 1e6;
 constexpr int kSplitDepth = 8;          // subtrees split at most this often to balance the two threads
 
 // OpenBLAS's own threads kept out for the duration of a factorisation: this code makes many small

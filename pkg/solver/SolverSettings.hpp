@@ -82,7 +82,7 @@ struct SolverSettings {
   ConicCholesky conicCholesky = ConicCholesky::Auto;
   ForceFormLu forceFormLu = ForceFormLu::Supernodal;
   /// Threads of gcd's own factorisations and solves (the multifrontal Cholesky, the supernodal LU): 2 takes
-  /// the two halves of the elimination tree below its top separators side by side (from 2e7 flops of
+  /// the two halves of the elimination tree below its top separators side by side (from 1e6 flops of
   /// factorisation work on); more than 2 is taken as 2; 0 (the default) follows OpenMP's thread count (YADE's
   /// -j, OMP_NUM_THREADS: one thread unless more are asked for), at most 2. CHOLMOD, KLU and UMFPACK stay
   /// single-threaded. Range [0, 64].

@@ -51,9 +51,11 @@ struct Counted {
 // Heap allocations of a solve of `pb` by a solver that has solved it once already (its pattern and
 // factorisation workspaces exist), and the solve's statistics.
 template <class Problem, class Solution>
-Counted countedSolve(const Problem& pb, double tolerance, ConicCholesky cholesky = ConicCholesky::Multifrontal) {
+Counted countedSolve(const Problem& pb, double tolerance, ConicCholesky cholesky = ConicCholesky::Multifrontal,
+                     int threads = 1) {
   SolverSettings s;
   s.conicCholesky = cholesky;
+  s.threads = threads;
   s.tolerance = tolerance;
   s.acceptableTolerance = std::max(s.acceptableTolerance, tolerance);
   InteriorPointSolver solver(s);
@@ -98,9 +100,9 @@ struct Programs {
   LcpProblem lcp;
 };
 
-Programs step(double nu) {
+Programs step(double nu, int discs = 300) {
   Programs p;
-  assembleProgram(randomPacking(300, 4, 1.0), packingStep(nu), p.conic, p.lcp);
+  assembleProgram(randomPacking(discs, 4, 1.0), packingStep(nu), p.conic, p.lcp);
   return p;
 }
 
@@ -109,6 +111,18 @@ TEST(Allocation, ConicLoopAllocatesNothing) {
   const Counted loose = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-3);
   const Counted tight = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-10);
   ASSERT_GE(tight.info.iterations, loose.info.iterations + 4);  // solves of different lengths
+  EXPECT_EQ(tight.allocations, loose.allocations)
+      << loose.info.iterations << " and " << tight.info.iterations << " iterations";
+}
+
+// With two threads the factorisations, substitutions (from 1e6 flops: 1,000 discs take ≈ 5e6) and the large
+// products run half on the process's second thread, which waits for its tasks between them: handing it one
+// allocates nothing (a std::thread started per task did).
+TEST(Allocation, ConicLoopOnTwoThreadsAllocatesNothing) {
+  const Programs p = step(-1.0, 1000);
+  const Counted loose = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-3, ConicCholesky::Multifrontal, 2);
+  const Counted tight = countedSolve<ConicProblem, ConicSolution>(p.conic, 1e-10, ConicCholesky::Multifrontal, 2);
+  ASSERT_GE(tight.info.iterations, loose.info.iterations + 4);
   EXPECT_EQ(tight.allocations, loose.allocations)
       << loose.info.iterations << " and " << tight.info.iterations << " iterations";
 }

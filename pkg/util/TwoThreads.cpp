@@ -1,0 +1,126 @@
+#include "util/TwoThreads.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <new>
+#include <thread>
+
+#include <pthread.h>
+
+namespace gcd::detail {
+namespace {
+
+// How long each side spins before it sleeps: the caller waiting for the task (the two halves of a split are
+// balanced, so the wait is short), and the second thread waiting for the next task (the interior-point loop
+// hands it the next one within microseconds, between products, solves and factorisations of one iteration).
+// Spinning longer keeps a core busy for nothing when no task comes (between steps, or with one thread).
+constexpr auto kCallerSpin = std::chrono::microseconds(200);
+constexpr auto kWorkerSpin = std::chrono::microseconds(100);
+
+class Worker {
+ public:
+  Worker() : thread_([this] { loop(); }) {}
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+
+  bool post(void (*task)(void*), void* arg) {
+    bool expected = false;
+    if (!busy_.compare_exchange_strong(expected, true, std::memory_order_acquire)) return false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      task_ = task;
+      arg_ = arg;
+      error_ = nullptr;
+      done_.store(false, std::memory_order_relaxed);
+      pending_.store(true, std::memory_order_release);
+    }
+    wake_.notify_one();
+    return true;
+  }
+
+  std::exception_ptr wait() {
+    const auto until = std::chrono::steady_clock::now() + kCallerSpin;
+    while (!done_.load(std::memory_order_acquire) && std::chrono::steady_clock::now() < until) {
+    }
+    if (!done_.load(std::memory_order_acquire)) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      finished_.wait(lock, [this] { return done_.load(std::memory_order_acquire); });
+    }
+    std::exception_ptr error = error_;
+    error_ = nullptr;
+    busy_.store(false, std::memory_order_release);
+    return error;
+  }
+
+ private:
+  void loop() {
+    for (;;) {
+      const auto until = std::chrono::steady_clock::now() + kWorkerSpin;
+      while (!pending_.load(std::memory_order_acquire) && std::chrono::steady_clock::now() < until) {
+      }
+      void (*task)(void*) = nullptr;
+      void* arg = nullptr;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [this] { return pending_.load(std::memory_order_relaxed); });
+        pending_.store(false, std::memory_order_relaxed);
+        task = task_;
+        arg = arg_;
+      }
+      std::exception_ptr error;
+      try {
+        task(arg);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        error_ = error;
+        done_.store(true, std::memory_order_release);
+      }
+      finished_.notify_one();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_, finished_;
+  std::atomic<bool> busy_{false};     // a task handed and not yet waited for
+  std::atomic<bool> pending_{false};  // handed, not yet taken by the thread
+  std::atomic<bool> done_{false};     // the task handed has finished
+  void (*task_)(void*) = nullptr;
+  void* arg_ = nullptr;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: started once the members it uses exist
+};
+
+// Started at the first task and never destroyed: at exit it sleeps (or spins on its own atomics) until the
+// process ends, so no destructor of another static object can pull anything from under it. A child forked
+// after that (Python's multiprocessing) has no second thread and starts its own at its first task.
+std::atomic<Worker*> theWorker{nullptr};
+std::mutex startMutex;
+
+void forgetWorkerInChild() {
+  theWorker.store(nullptr, std::memory_order_relaxed);
+  new (&startMutex) std::mutex;  // unlocked, whatever the forking thread held
+}
+
+Worker& worker() {
+  if (Worker* w = theWorker.load(std::memory_order_acquire)) return *w;
+  std::lock_guard<std::mutex> lock(startMutex);
+  if (theWorker.load(std::memory_order_relaxed) == nullptr) {
+    static const bool registered = pthread_atfork(nullptr, nullptr, forgetWorkerInChild) == 0;
+    (void)registered;
+    theWorker.store(new Worker, std::memory_order_release);  // NOLINT: never destroyed (above)
+  }
+  return *theWorker.load(std::memory_order_relaxed);
+}
+
+}  // namespace
+
+bool postToSecondThread(void (*task)(void*), void* arg) { return worker().post(task, arg); }
+
+std::exception_ptr waitForSecondThread() { return worker().wait(); }
+
+}  // namespace gcd::detail
