@@ -20,9 +20,9 @@ std::exception_ptr waitForSecondThread();
 
 /// Runs `other` on a second thread and `here` on the calling one; returns when both are done and rethrows
 /// what either threw (here's first). When the second thread is busy, both run here, `other` first. The
-/// second thread is the process's persistent one (TwoThreads.cpp): handing it a task and waiting for
-/// it costs a few microseconds, where starting a thread per call cost ≈ 40–60 µs on this project's
-/// machine — as much as a 1,500-disc step's products or substitutions gain from a second thread.
+/// second thread is the process's persistent one (TwoThreads.cpp): handing it a task and waiting for it
+/// costs ≈ 1 µs, where starting a std::thread per call cost ≈ 48 µs on this project's machine — as much as a
+/// small program's substitution gains from a second thread.
 template <class Other, class Here>
 void onTwoThreads(Other&& other, Here&& here) {
   using Task = std::remove_reference_t<Other>;
