@@ -23,7 +23,9 @@ locked (the engine's rolling=False: no sphere turns) bounds the other side, what
 --soft-young E runs the same column with YADE's own soft-contact DEM instead (gcd.softdem's --soft-law:
 hertz-mindlin by default, whose frictional impacts are gcd's, or viscoelastic, whose are nearly frictionless;
 restitution 0.01 as for gcd's theta = 1, Young's modulus E, the law's step), checked for rest every dt-bar:
-the like-for-like comparison in the rigid limit (run two stiffnesses to see it reached).
+the like-for-like comparison in the rigid limit (run two stiffnesses to see it reached). With --eta the
+Hertz-Mindlin law carries YADE's rolling resistance (includeMoment: a bending moment up to eta (r1 + r2)/2
+|F_n|, elastic below it; the walls become Boxes, gcd.softdem).
 
 Writes to DIR: snapshots (side view of a central slice and top view) at t-bar = 0, 1, 2, 4 and the end,
 final_deposit.png, profile.csv (height of the deposit against the radius), VTK files of the spheres, and
@@ -67,8 +69,12 @@ def runSoft(O, ids, args, tscale, onSnapshot):
     """The column with YADE's soft DEM (gcd.softdem's --soft-law with the restitution of theta = 1 and its
     step), stepped in chunks of dt-bar, with spheres.run's rest rule and snapshots."""
     from gcd import softdem
+    eta = args.eta if args.eta > 0 and args.soft_law == "hertz-mindlin" else None
+    if args.eta > 0 and eta is None:
+        raise SystemExit("--eta with --soft-young needs --soft-law hertz-mindlin (the viscoelastic law has no "
+                         "rolling resistance)")
     softdem.useEngine(O, "soft", gravity=(0, 0, -9.81), young=args.soft_young, law=args.soft_law,
-                      restitution=softdem.restitutionOf(1.0))
+                      restitution=softdem.restitutionOf(1.0), eta=eta)
     chunk = max(1, int(round(args.dt_bar * tscale / O.dt)))
     rec = spheres.runSoft(O, ids, chunk, tscale, args.tbar_min, args.tbar_max, snapshots=(0.0, 1.0, 2.0, 4.0),
                           onSnapshot=onSnapshot)
