@@ -19,6 +19,13 @@ namespace {
 constexpr auto kCallerSpin = std::chrono::microseconds(200);
 constexpr auto kWorkerSpin = std::chrono::microseconds(100);
 
+// A spinning thread's hint to the core (x86's pause: less power, the other hardware thread of the core runs).
+inline void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
 class Worker {
  public:
   Worker() : thread_([this] { loop(); }) {}
@@ -42,8 +49,7 @@ class Worker {
 
   std::exception_ptr wait() {
     const auto until = std::chrono::steady_clock::now() + kCallerSpin;
-    while (!done_.load(std::memory_order_acquire) && std::chrono::steady_clock::now() < until) {
-    }
+    while (!done_.load(std::memory_order_acquire) && std::chrono::steady_clock::now() < until) relax();
     if (!done_.load(std::memory_order_acquire)) {
       std::unique_lock<std::mutex> lock(mutex_);
       finished_.wait(lock, [this] { return done_.load(std::memory_order_acquire); });
@@ -58,8 +64,7 @@ class Worker {
   void loop() {
     for (;;) {
       const auto until = std::chrono::steady_clock::now() + kWorkerSpin;
-      while (!pending_.load(std::memory_order_acquire) && std::chrono::steady_clock::now() < until) {
-      }
+      while (!pending_.load(std::memory_order_acquire) && std::chrono::steady_clock::now() < until) relax();
       void (*task)(void*) = nullptr;
       void* arg = nullptr;
       {
