@@ -62,19 +62,19 @@ def parseArgs(argv):
     p.add_argument("--soft-law", choices=("hertz-mindlin", "viscoelastic"), default="hertz-mindlin",
                    help="gcd.softdem law of --soft-young: hertz-mindlin (damped in both directions, its frictional "
                         "impacts are gcd's) or viscoelastic (no tangential damper: nearly frictionless impacts)")
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    if args.soft_young and args.eta > 0 and args.soft_law != "hertz-mindlin":
+        p.error("--eta with --soft-young needs --soft-law hertz-mindlin (the viscoelastic law has no rolling "
+                "resistance)")
+    return args
 
 
 def runSoft(O, ids, args, tscale, onSnapshot):
     """The column with YADE's soft DEM (gcd.softdem's --soft-law with the restitution of theta = 1 and its
     step), stepped in chunks of dt-bar, with spheres.run's rest rule and snapshots."""
     from gcd import softdem
-    eta = args.eta if args.eta > 0 and args.soft_law == "hertz-mindlin" else None
-    if args.eta > 0 and eta is None:
-        raise SystemExit("--eta with --soft-young needs --soft-law hertz-mindlin (the viscoelastic law has no "
-                         "rolling resistance)")
     softdem.useEngine(O, "soft", gravity=(0, 0, -9.81), young=args.soft_young, law=args.soft_law,
-                      restitution=softdem.restitutionOf(1.0), eta=eta)
+                      restitution=softdem.restitutionOf(1.0), eta=args.eta if args.eta > 0 else None)
     chunk = max(1, int(round(args.dt_bar * tscale / O.dt)))
     rec = spheres.runSoft(O, ids, chunk, tscale, args.tbar_min, args.tbar_max, snapshots=(0.0, 1.0, 2.0, 4.0),
                           onSnapshot=onSnapshot)

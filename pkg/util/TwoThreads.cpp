@@ -6,6 +6,7 @@
 #include <mutex>
 #include <new>
 #include <thread>
+#include <utility>
 
 #include <pthread.h>
 
@@ -39,7 +40,6 @@ class Worker {
       std::lock_guard<std::mutex> lock(mutex_);
       task_ = task;
       arg_ = arg;
-      error_ = nullptr;
       done_.store(false, std::memory_order_relaxed);
       pending_.store(true, std::memory_order_release);
     }
@@ -54,8 +54,7 @@ class Worker {
       std::unique_lock<std::mutex> lock(mutex_);
       finished_.wait(lock, [this] { return done_.load(std::memory_order_acquire); });
     }
-    std::exception_ptr error = error_;
-    error_ = nullptr;
+    std::exception_ptr error = std::exchange(error_, nullptr);  // set by the worker for every task
     busy_.store(false, std::memory_order_release);
     return error;
   }

@@ -115,7 +115,7 @@ TEST(Allocation, ConicLoopAllocatesNothing) {
       << loose.info.iterations << " and " << tight.info.iterations << " iterations";
 }
 
-// With two threads the factorisations, substitutions (from 1e6 flops: 1,000 discs take ≈ 5e6) and the large
+// With two threads the factorisations, substitutions (from 1e6 flops, which 1,000 discs exceed) and the large
 // products run half on the process's second thread, which waits for its tasks between them: handing it one
 // allocates nothing (a std::thread started per task did).
 TEST(Allocation, ConicLoopOnTwoThreadsAllocatesNothing) {
