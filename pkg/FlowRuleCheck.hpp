@@ -21,6 +21,12 @@ template <class A, class B>
 double dot(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
   return a.dot(b);
 }
+/// |a x b|: how far two tangential vectors are from parallel, linear in the angle (zero for 2D scalars).
+inline double crossMagnitude(double, double) { return 0.0; }
+template <class A, class B>
+double crossMagnitude(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
+  return a.cross(b).norm();
+}
 
 /// Sets result.flowRuleResidual, penetration and coneResidual from result.contacts (forces, closing, slip
 /// and states already filled). `dilation` as StepSettings::dilation (negative: associated, nu = mu).
@@ -39,12 +45,13 @@ void checkFlowRule(double dilation, Result& result) {
     // Complementarity weighted by the forces (the solver's measure): a gap under a normal force, a slip
     // under a tangential force inside the cone.
     const double inside = std::max(0.0, c.mu * c.p - magnitude(c.q)) / pMax;
-    // ... and a slip against the force (friction dissipates: q . slip >= 0).
-    const double against = std::max(0.0, -dot(c.q, plastic)) / (pMax * L);
+    // ... a slip against the force (friction dissipates: q . slip >= 0), and in 3D a slip not along the force
+    // (|q x slip|, linear in the angle between them, where q . slip is quadratic).
+    const double against = (std::max(0.0, -dot(c.q, plastic)) + crossMagnitude(c.q, plastic)) / (pMax * L);
     // Rolling resistance: relative rolling only at the moment's limit, and against the moment.
     const double roll = magnitude(c.rolling);
     const double rollInside = c.rollingLimit > 0 ? std::max(0.0, c.rollingLimit * c.p - magnitude(c.m)) / pMax : 0.0;
-    const double rollAgainst = std::max(0.0, -dot(c.m, c.rolling)) / (pMax * L);
+    const double rollAgainst = (std::max(0.0, -dot(c.m, c.rolling)) + crossMagnitude(c.m, c.rolling)) / (pMax * L);
     result.flowRuleResidual = std::max(result.flowRuleResidual, c.p / pMax * std::abs(open) + inside * slip / L +
                                                                     against + rollInside * roll / L + rollAgainst);
     result.coneResidual = std::max(result.coneResidual, (magnitude(c.q) - c.mu * c.p) / pMax);

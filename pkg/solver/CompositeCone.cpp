@@ -3,6 +3,7 @@
 #include "util/TwoThreads.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -92,6 +93,21 @@ double CompositeCone::minSpectral(const Eigen::VectorXd& x) const {
 double CompositeCone::unitDot(const Eigen::VectorXd& x) const {
   double v = 0.0;
   forEach([&](const auto& cone, int start) { v += cone.unitDot(x.data() + start); });
+  return v;
+}
+
+double CompositeCone::jordanVectorSum(const Eigen::VectorXd& s, const Eigen::VectorXd& z) const {
+  double v = 0.0;
+  for (const Segment& seg : segments_) {
+    if (seg.kind != ConeKind::SecondOrderCone) continue;
+    const double *a = s.data() + seg.start, *b = z.data() + seg.start;
+    double sq = 0.0;
+    for (int k = 1; k < socs_[seg.index].size(); ++k) {
+      const double x = a[0] * b[k] + b[0] * a[k];
+      sq += x * x;
+    }
+    v += std::sqrt(sq);
+  }
   return v;
 }
 

@@ -36,6 +36,10 @@ class CompositeCone {
   double minSpectral(const Eigen::VectorXd& x) const;
   /// e' x over all cones.
   double unitDot(const Eigen::VectorXd& x) const;
+  /// Sum over the second-order cones of |s_0 z_1 + z_0 s_1|, the vector part of their Jordan product s o z
+  /// (zero for orthants): linear in the angle by which a cone's s and z miss being opposite on their
+  /// boundaries, where s'z is quadratic in it (the complementarity residual, docs/formulation.md).
+  double jordanVectorSum(const Eigen::VectorXd& s, const Eigen::VectorXd& z) const;
   void shiftByUnit(Eigen::VectorXd& x, double alpha) const;
   void floorInterior(Eigen::VectorXd& x, double floor) const;
   /// Largest alpha with s + alpha ds and z + alpha dz in K.

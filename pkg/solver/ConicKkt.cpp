@@ -151,7 +151,10 @@ ResidualNorms ConicKkt::residuals(const CompositeCone& cones, const Eigen::Vecto
   ResidualNorms r;
   r.primal = infNorm(rp_);
   r.dual = infNorm(rd_) / dualScale_;
-  r.complementarity = mu / (cones.unitDot(z) / cones.degree() + loadRef_);
+  // The mean s'z, and the mean vector part of the cones' s o z, which bounds their directions (s'z alone
+  // lets a sliding contact's force and slip be off by the square root of the tolerance).
+  const double mean = std::max(mu, cones.jordanVectorSum(s, z) / cones.degree());
+  r.complementarity = mean / (cones.unitDot(z) / cones.degree() + loadRef_);
   return r;
 }
 

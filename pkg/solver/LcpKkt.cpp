@@ -357,7 +357,8 @@ ResidualNorms LcpKkt::residuals(const CompositeCone& cones, const Eigen::VectorX
   ResidualNorms r;
   r.primal = infNorm(rk_);
   r.dual = std::max(infNorm(rd_), infNorm(rF_)) / dualScale_;
-  r.complementarity = mu / (cones.unitDot(s) / cones.degree() + loadRef_);
+  const double mean = std::max(mu, cones.jordanVectorSum(s, z) / cones.degree());  // as in ConicKkt
+  r.complementarity = mean / (cones.unitDot(s) / cones.degree() + loadRef_);
   return r;
 }
 

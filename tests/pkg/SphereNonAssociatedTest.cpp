@@ -2,11 +2,13 @@
 // cones (LcpProblem::coneSizes), solved by the interior-point loop through LcpKkt.
 #include "SphereTestScenes.hpp"
 
+#include "FlowRuleCheck.hpp"
 #include "InputError.hpp"
 #include "assembly/SphereAssembler.hpp"
 #include "solver/InteriorPointSolver.hpp"
 #include "solver/ProblemIO.hpp"
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -178,6 +180,28 @@ TEST(SphereNonAssociated, AssociatedInclineLiftsOffWhereZeroDilationDoesNot) {
   EXPECT_GT(assoc.spheres[0].pos.z() - 0.25, 0.5 * mu * assoc.contacts[0].slip.norm());
   EXPECT_NEAR(coulomb.contacts[0].closing, 0.0, 1e-10);
   EXPECT_NEAR(coulomb.spheres[0].pos.z(), 0.25, 1e-10);
+}
+
+// The per-contact check in 3D (FlowRuleCheck.hpp) sees a friction force that is not along the slip: the
+// sliding sphere's answer passes; with q turned in the tangent plane by an angle d (|q| and the dissipation
+// q . slip barely changed, by 1 - cos d) it misses by |q x slip| / p_max = mu |slip| sin d in mean radii,
+// linear in d.
+TEST(SphereNonAssociated, FlowRuleCheckSeesAForceNotAlongTheSlip) {
+  const double mu = TiltedSphere::mu;
+  TiltedSphere tilted(40.0 * kPi3 / 180.0, Vec3(1.0, 2.0, 0.0).normalized());
+  tilted.settings.dilation = 0.0;
+  SphereStepResult r = SphereDynamics(tilted.settings).step(tilted.scene);
+  ASSERT_TRUE(r.solved());
+  const SphereContactResult c = r.contacts[0];
+  ASSERT_EQ(c.state, ContactState::Sliding);
+  EXPECT_LT(r.flowRuleResidual, 1e-8);
+  for (const double d : {1e-3, 1e-2}) {
+    r.contacts[0].q = Eigen::AngleAxisd(d, c.normal) * c.q;
+    r.flowRuleResidual = r.penetration = r.coneResidual = 0.0;
+    checkFlowRule(0.0, r);
+    EXPECT_NEAR(r.flowRuleResidual, mu * c.slip.norm() * std::sin(d) / r.lengthScale,
+                1e-3 * mu * c.slip.norm() * d / r.lengthScale);
+  }
 }
 
 // Coulomb friction (nu = 0) with the tangential spring eps, rotations locked, dt = 0.01 s, gravity -z.

@@ -12,11 +12,13 @@ only ~1e-5 (measured); at 1e-13 the two agree to ~5e-10.
 import math
 
 import pytest
+import yade
 from yade import utils
 
 import gcd
-from scenes import disc, material
+from scenes import disc, material, sphere
 import siconos_reference as ref
+import siconos_reference_3d as ref3d
 
 G = 9.81
 DT = 0.01
@@ -125,3 +127,72 @@ def test_associated_rule_differs_from_coulomb(O):
         assert c["closing"] == pytest.approx(-mu * abs(c["slip"]), abs=1e-9)
     diff = max(abs(c["p"] - e["p"]) for c, e in zip(contacts, expected["contacts"]))
     assert diff > 1e-3 * max(e["p"] for e in expected["contacts"])
+
+
+# --- 3D: spheres against Siconos' fc3d (siconos_reference_3d.py) -------------------------------------------
+
+def tetrahedralPile(O, mu):
+    """Three spheres of unequal radii on a floor, apart from each other, and a fourth resting on all three
+    (its centre at the distances r + r_i from theirs): every contact's plane is oblique to the axes."""
+    mat = material(O, friction=math.atan(mu), density=1000.0)
+    base = [((0.0, 0.0), 0.5), ((1.06, 0.05), 0.45), ((0.5, 0.93), 0.55)]
+    ids = [sphere(O, (x, y, r), r, mat) for (x, y), r in base]
+    top, centre = 0.5, [0.5, 0.4, 1.3]
+    for _ in range(30):  # Newton on |x - c_i| = top + r_i
+        rows = []
+        for (x, y), r in base:
+            d = [centre[0] - x, centre[1] - y, centre[2] - r]
+            rows.append((d, math.sqrt(sum(v * v for v in d)), top + r))
+        jac = yade.Matrix3(*[v / norm for d, norm, _ in rows for v in d])
+        centre = list(yade.Vector3(*centre) - jac.inverse() * yade.Vector3(*[norm - want for _, norm, want in rows]))
+    ids.append(sphere(O, tuple(centre), top, mat))
+    O.bodies.append(utils.wall(0.0, axis=2, sense=1, material=mat))
+    return ids
+
+
+def test_sliding_sphere_pile_matches_siconos_fc3d(O):
+    # gcd's 3D Coulomb step (nu = 0: the force form with second-order cones) against Siconos' fc3d NSGS, step
+    # after step from gcd's state: the top sphere slides on two of its supports in oblique directions, sticks
+    # on the third, and the base spheres roll outwards on the floor. At gcd's tolerance 1e-10 the two agree to
+    # ~1e-6 of the largest force; with the duality gap s'z alone in the complementarity measure (before the
+    # second-order cones' Jordan vector part was added to it) they agreed only to ~4e-5, the square root.
+    mu = 0.3
+    ids = tetrahedralPile(O, mu)
+    index = {b: k for k, b in enumerate(ids)}
+    engine = gcd.ContactDynamicsEngine(gravity=(0, 0, -G), tolerance=1e-10, acceptableTolerance=1e-9,
+                                       tangentialCompliance=0.0, dilation=0.0)
+    O.engines = [engine]
+    O.dt = DT
+    slidingSeen = 0
+    for _ in range(3):
+        before = [(O.bodies[b].state.pos, yade.Vector3(O.bodies[b].state.vel), yade.Vector3(O.bodies[b].state.angVel))
+                  for b in ids]
+        O.step()
+        pairs = [(index[c["ids"][0]], ("wall", 0)) if c["wall"] else (index[c["ids"][0]], index[c["ids"][1]])
+                 for c in engine.contacts()]
+        for b, (pos, vel, ang) in zip(ids, before):
+            O.bodies[b].state.pos, O.bodies[b].state.vel, O.bodies[b].state.angVel = pos, vel, ang
+        spheres = [dict(pos=tuple(O.bodies[b].state.pos), radius=O.bodies[b].shape.radius, mass=O.bodies[b].state.mass,
+                        inertia=tuple(O.bodies[b].state.inertia), vel=tuple(O.bodies[b].state.vel),
+                        angvel=tuple(O.bodies[b].state.angVel)) for b in ids]
+        expected = ref3d.solve_step(spheres, [dict(point=(0, 0, 0), normal=(0, 0, 1))], pairs, DT, (0, 0, -G), mu,
+                                    tol=1e-14, max_residual=1e-11)
+        O.step()
+        log = gcd.stepLog()[-1]
+        assert log["status"] == "solved" and log["substeps"] == 1  # one step, as the reference takes it
+        assert log["flowRuleResidual"] < 1e-8
+        pMax = max(e["p"] for e in expected["contacts"])
+        for c, e in zip(engine.contacts(), expected["contacts"]):
+            q = yade.Vector3(*c["q"])
+            force = c["p"] * yade.Vector3(*c["normal"]) + (-q if c["wall"] else q)  # on the second body
+            assert (force - yade.Vector3(*e["force"])).norm() < 5e-6 * pMax, (c["ids"], force, e["force"])
+            if c["state"] == "sliding" and c["p"] > 1e-3 * pMax:
+                slip = yade.Vector3(*c["slip"])
+                assert abs(slip[0]) > 1e-3 * slip.norm() and abs(slip[1]) > 1e-3 * slip.norm()  # oblique
+                slidingSeen += 1
+        for k, b in enumerate(ids):
+            s, r = O.bodies[b].state, O.bodies[b].shape.radius
+            got = list(s.vel) + [w * r for w in s.angVel]
+            want = list(expected["vel"][k][:3]) + [w * r for w in expected["vel"][k][3:]]
+            assert max(abs(a - e) for a, e in zip(got, want)) < 1e-5 * G * DT, (b, got, want)
+    assert slidingSeen >= 4  # two sliding contacts on each of the later steps at least

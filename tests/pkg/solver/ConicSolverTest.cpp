@@ -134,7 +134,7 @@ TEST(ConicSolver, RandomSocpsSatisfyTheKktConditions) {
 TEST(ConicSolver, SparseAndDenseFactorisationsAgree) {
   const ConicProblem pb = randomConic(42, 60, 80);
   SolverSettings sparse, dense;
-  sparse.tolerance = dense.tolerance = 1e-10;
+  sparse.tolerance = dense.tolerance = 1e-9;
   dense.dense = true;
   InteriorPointSolver a(sparse), b(dense);
   ConicSolution x, y;
