@@ -16,6 +16,11 @@ Laws (Siconos fc2d, on the velocity u' = u + (g0/dt, 0), i.e. Signorini on the n
 Impulses act through the same Jacobian:  v = v_free + M^-1 H r, so  u' = W r + q with
   W = H^T M^-1 H,   q = H^T v_free + (g0/dt, 0).
 
+Rolling resistance (rolling_limit given: Siconos' rolling fc2d): a third component per contact, the relative
+rolling rate u_R = w_a - w_b (a wall contact: w_a), and the rolling impulse r_R with |r_R| <= rho r_N,
+rho = rolling_limit [m]; the law adds rho |u_R| to the modified normal velocity, so rolling does not dilate
+either. The impulse r_R turns a by +r_R and b by -r_R (gcd's moment m acts -m on a: m = -r_R / dt).
+
 Returned forces, in gcd's sign convention (gcd rows: closing rate B_N v = -u_N, slip rate B_T v = u_T,
 generalized contact force on the bodies = -B_N^T p - B_T^T q):
   Siconos' generalized force is H r / dt = (-B_N^T r_N + B_T^T r_T) / dt, hence
@@ -25,8 +30,26 @@ generalized contact force on the bodies = -B_N^T p - B_T^T q):
   Force on disc a: -p n - q t (disc-disc; disc b gets the opposite), +p n - q t (wall).
   Torque on disc a: -r_a q (disc-disc; disc b: -r_b q), +r_a q (wall).
 """
+import ctypes
+
 import numpy as np
 import siconos.numerics as sn
+
+_libc = ctypes.CDLL(None)
+_libc.malloc.restype = ctypes.c_void_p
+_libc.malloc.argtypes = [ctypes.c_size_t]
+
+
+def _set_rolling_limits(problem, values):
+    """Siconos 4.4's Python wrapper cannot set RollingFrictionContactProblem.mu_r (no typemap for its
+    double*): write the pointer into the C struct {int dimension; int numberOfContacts; NumericsMatrix* M;
+    double* q; double* mu; double* mu_r;} (RollingFrictionContactProblem.h), to memory from malloc, which the
+    problem's destructor frees as it frees the others."""
+    n = len(values)
+    buf = _libc.malloc(8 * n)
+    ctypes.memmove(buf, (ctypes.c_double * n)(*values), 8 * n)
+    offset = 2 * ctypes.sizeof(ctypes.c_int) + 3 * ctypes.sizeof(ctypes.c_void_p)
+    ctypes.c_void_p.from_address(int(problem.this) + offset).value = buf
 
 
 def _disc_arrays(discs):
@@ -88,11 +111,35 @@ def _own_residual(W, q, r, mu):
     return np.sqrt(err) / scale
 
 
+def _solve_rolling(W, q, mu, rho, tol, max_iter, max_residual):
+    """Siconos' rolling fc2d NSGS on u' = W r + q, r = (r_N, r_T, r_R) per contact."""
+    nc = len(mu)
+    problem = sn.RollingFrictionContactProblem()
+    problem.dimension = 3
+    problem.numberOfContacts = nc
+    problem.M = np.ascontiguousarray(W)
+    problem.q = q.copy()
+    problem.mu = mu.copy()
+    _set_rolling_limits(problem, [float(x) for x in rho])
+    options = sn.SolverOptions(sn.SICONOS_ROLLING_FRICTION_2D_NSGS)
+    options.iparam[sn.SICONOS_IPARAM_MAX_ITER] = max_iter
+    options.dparam[sn.SICONOS_DPARAM_TOL] = tol
+    r, u = np.zeros(3 * nc), np.zeros(3 * nc)
+    info = sn.rolling_fc2d_driver(problem, r, u, options)
+    iters = int(options.iparam[sn.SICONOS_IPARAM_ITER_DONE])
+    res = float(options.dparam[sn.SICONOS_DPARAM_RESIDU])
+    if info != 0 or not res <= max_residual:
+        raise RuntimeError(f"Siconos rolling fc2d NSGS failed: info={info}, iterations={iters}, "
+                           f"residual={res:.3e} (limit {max_residual:g})")
+    return r, info, iters, res
+
+
 def solve_step(discs, walls, contacts, dt, gravity, mu, solver="nsgs", tol=1e-12, max_iter=100000,
-               max_residual=1e-8, max_gap=0.0):
+               max_residual=1e-8, max_gap=0.0, rolling_limit=None):
     """One implicit step (see module docstring). contacts: list of (i, j) or (i, ('wall', w)); None means
-    find_contacts(discs, walls, max_gap). mu: scalar or one value per contact. solver: "nsgs" | "lemke".
-    Returns {"contacts": [dict(pair, n, t, gap, gap_new, p, q, r_N, r_T, u_N, u_T)], "vel": (nd, 3) array
+    find_contacts(discs, walls, max_gap). mu: scalar or one value per contact. solver: "nsgs" | "lemke"
+    (rolling_limit given: rolling fc2d NSGS, rolling_limit rho [m] scalar or per contact).
+    Returns {"contacts": [dict(pair, n, t, gap, gap_new, p, q, r_N, r_T, u_N, u_T, m, u_R)], "vel": (nd, 3) array
     of (vx, vy, omega), "info", "iterations", "residual" (Siconos dparam[1]), "check_residual" (own)}.
     Raises RuntimeError if either residual exceeds max_residual."""
     x, rad, m, inertia, fixed = _disc_arrays(discs)
@@ -110,7 +157,8 @@ def solve_step(discs, walls, contacts, dt, gravity, mu, solver="nsgs", tol=1e-12
     fext[0::3], fext[1::3] = m * gravity[0], m * gravity[1]
     v_free = v0 + dt * minv * fext  # v_free = v0 + dt M^-1 f_ext
 
-    H = np.zeros((3 * nd, 2 * nc))
+    k = 2 if rolling_limit is None else 3  # unknowns per contact: (N, T) or (N, T, R)
+    H = np.zeros((3 * nd, k * nc))
     geo = []
     for c, (i, j) in enumerate(contacts):
         n, g0 = _geometry(discs, walls, (i, j))
@@ -118,41 +166,50 @@ def solve_step(discs, walls, contacts, dt, gravity, mu, solver="nsgs", tol=1e-12
         geo.append((n, t, g0))
         a = slice(3 * i, 3 * i + 2)
         if isinstance(j, tuple):  # wall: u_N = n.v_a, u_T = t.v_a - r_a w_a
-            H[a, 2 * c], H[a, 2 * c + 1], H[3 * i + 2, 2 * c + 1] = n, t, -rad[i]
+            H[a, k * c], H[a, k * c + 1], H[3 * i + 2, k * c + 1] = n, t, -rad[i]
         else:  # u_N = n.(v_b - v_a), u_T = t.(v_a - v_b) + r_a w_a + r_b w_b
             b = slice(3 * j, 3 * j + 2)
-            H[a, 2 * c], H[b, 2 * c] = -n, n
-            H[a, 2 * c + 1], H[b, 2 * c + 1] = t, -t
-            H[3 * i + 2, 2 * c + 1], H[3 * j + 2, 2 * c + 1] = rad[i], rad[j]
+            H[a, k * c], H[b, k * c] = -n, n
+            H[a, k * c + 1], H[b, k * c + 1] = t, -t
+            H[3 * i + 2, k * c + 1], H[3 * j + 2, k * c + 1] = rad[i], rad[j]
+        if k == 3:  # u_R = w_a - w_b (a wall: w_a)
+            H[3 * i + 2, k * c + 2] = 1.0
+            if not isinstance(j, tuple):
+                H[3 * j + 2, k * c + 2] = -1.0
     W = H.T @ (minv[:, None] * H)  # W = H^T M^-1 H
     q = H.T @ v_free
-    q[0::2] += np.array([g[2] for g in geo]) / dt  # Signorini on the new gap: u'_N = u_N + g0/dt
+    q[0::k] += np.array([g[2] for g in geo]) / dt  # Signorini on the new gap: u'_N = u_N + g0/dt
 
-    r, info, iters, res, own = np.zeros(2 * nc), 0, 0, 0.0, 0.0
+    r, info, iters, res, own = np.zeros(k * nc), 0, 0, 0.0, 0.0
     if nc:
         if np.any(np.diag(W) <= 0.0):
             raise ValueError("a contact has a zero diagonal in W (both bodies fixed?)")
-        sid = {"nsgs": sn.SICONOS_FRICTION_2D_NSGS, "lemke": sn.SICONOS_FRICTION_2D_LEMKE}[solver]
-        options = sn.SolverOptions(sid)
-        options.iparam[sn.SICONOS_IPARAM_MAX_ITER] = max_iter
-        options.dparam[sn.SICONOS_DPARAM_TOL] = tol
-        problem = sn.FrictionContactProblem(2, nc, np.ascontiguousarray(W), q.copy(), mu.copy())
-        u = np.zeros(2 * nc)
-        info = sn.fc2d_driver(problem, r, u, options)
-        iters = int(options.iparam[sn.SICONOS_IPARAM_ITER_DONE])
-        res = float(options.dparam[sn.SICONOS_DPARAM_RESIDU])
-        own = _own_residual(W, q, r, mu)
-        # info = 0 may come with a large error (notes §5.4): check both residuals, not only info.
-        if info != 0 or not res <= max_residual or not own <= max_residual:
-            raise RuntimeError(f"Siconos fc2d {solver} failed: info={info}, iterations={iters}, "
-                               f"dparam residual={res:.3e}, own residual={own:.3e} (limit {max_residual:g})")
+        if k == 3:
+            rho = np.broadcast_to(np.asarray(rolling_limit, float), (nc,))
+            r, info, iters, res = _solve_rolling(W, q, mu, rho, tol, max_iter, max_residual)
+        else:
+            sid = {"nsgs": sn.SICONOS_FRICTION_2D_NSGS, "lemke": sn.SICONOS_FRICTION_2D_LEMKE}[solver]
+            options = sn.SolverOptions(sid)
+            options.iparam[sn.SICONOS_IPARAM_MAX_ITER] = max_iter
+            options.dparam[sn.SICONOS_DPARAM_TOL] = tol
+            problem = sn.FrictionContactProblem(2, nc, np.ascontiguousarray(W), q.copy(), mu.copy())
+            u = np.zeros(2 * nc)
+            info = sn.fc2d_driver(problem, r, u, options)
+            iters = int(options.iparam[sn.SICONOS_IPARAM_ITER_DONE])
+            res = float(options.dparam[sn.SICONOS_DPARAM_RESIDU])
+            own = _own_residual(W, q, r, mu)
+            # info = 0 may come with a large error (Lemke on piles of a few rows does): check both residuals.
+            if info != 0 or not res <= max_residual or not own <= max_residual:
+                raise RuntimeError(f"Siconos fc2d {solver} failed: info={info}, iterations={iters}, "
+                                   f"dparam residual={res:.3e}, own residual={own:.3e} (limit {max_residual:g})")
     v = v_free + minv * (H @ r)  # v = v_free + M^-1 H r
-    u = H.T @ v  # u_N, u_T (without the g0/dt shift)
+    u = H.T @ v  # u_N, u_T (, u_R) without the g0/dt shift
     out = []
     for c, pair in enumerate(contacts):
         n, t, g0 = geo[c]
-        out.append(dict(pair=pair, n=n, t=t, gap=g0, gap_new=g0 + dt * u[2 * c], r_N=r[2 * c], r_T=r[2 * c + 1],
-                        p=r[2 * c] / dt, q=-r[2 * c + 1] / dt, u_N=u[2 * c], u_T=u[2 * c + 1]))
+        out.append(dict(pair=pair, n=n, t=t, gap=g0, gap_new=g0 + dt * u[k * c], r_N=r[k * c], r_T=r[k * c + 1],
+                        p=r[k * c] / dt, q=-r[k * c + 1] / dt, u_N=u[k * c], u_T=u[k * c + 1],
+                        m=-r[k * c + 2] / dt if k == 3 else 0.0, u_R=u[k * c + 2] if k == 3 else 0.0))
     return dict(contacts=out, vel=v.reshape(nd, 3), info=info, iterations=iters, residual=res,
                 check_residual=own, W=W, q=q)
 

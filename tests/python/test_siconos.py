@@ -1,6 +1,7 @@
 """gcd's frictional contact step (nu = 0: Coulomb friction without dilation, paper 4) against an independent
-solver of the same discrete problem: Siconos' 2D frictional-contact solvers (fc2d NSGS, Debian's
-python3-siconos), set up from the scene's geometry by siconos_reference.py.
+solver of the same discrete problem: Siconos' frictional-contact solvers (Debian's python3-siconos) set up
+from the scene's geometry — fc2d NSGS for discs (siconos_reference.py), with rolling resistance its rolling
+fc2d NSGS, and fc3d NSGS for spheres (siconos_reference_3d.py).
 
 With theta = 1 one gcd step is the Moreau-Jean step the reference solves: M (v - v0) = dt f_ext + impulses,
 Signorini on the new gap g0 + dt u_N >= 0 and Coulomb's law on the slip rate. Both problems use the contact
@@ -196,3 +197,53 @@ def test_sliding_sphere_pile_matches_siconos_fc3d(O):
             want = list(expected["vel"][k][:3]) + [w * r for w in expected["vel"][k][3:]]
             assert max(abs(a - e) for a, e in zip(got, want)) < 1e-5 * G * DT, (b, got, want)
     assert slidingSeen >= 4  # two sliding contacts on each of the later steps at least
+
+
+def test_rolling_resistance_pile_matches_siconos_rolling_fc2d(O):
+    # Rolling resistance (eta = 0.03: a moment up to eta R p at every contact, rigid-plastic, no dilation from
+    # rolling or, with nu = 0, from sliding) against Siconos' rolling fc2d NSGS on the collapsing 3-2-1 pile,
+    # from gcd's state step after step: the same forces, moments and motion. Loaded contacts roll at the
+    # moment's limit, the middle base disc's is held below it. (With eta = 0.1 the pile stands, and its
+    # forces are statically indeterminate: gcd and Siconos then find different admissible sets.)
+    mu, eta = 0.3, 0.03
+    ids = pyramid(O, 3, mu)
+    index = {b: k for k, b in enumerate(ids)}
+    engine = gcd.ContactDynamicsEngine(gravity=(0, -G, 0), tolerance=1e-13, acceptableTolerance=1e-12,
+                                       tangentialCompliance=0.0, dilation=0.0, rollingResistance=eta)
+    O.engines = [engine]
+    O.dt = DT
+    rolling = held = 0
+    for _ in range(3):
+        before = [(tuple(O.bodies[b].state.pos), tuple(O.bodies[b].state.vel), tuple(O.bodies[b].state.angVel))
+                  for b in ids]
+        O.step()
+        pairs = [(index[c["ids"][0]], ("wall", 0)) if c["wall"] else (index[c["ids"][0]], index[c["ids"][1]])
+                 for c in engine.contacts()]
+        for b, (pos, vel, ang) in zip(ids, before):
+            O.bodies[b].state.pos, O.bodies[b].state.vel, O.bodies[b].state.angVel = pos, vel, ang
+        discs = [dict(pos=(O.bodies[b].state.pos[0], O.bodies[b].state.pos[1]), radius=R, mass=O.bodies[b].state.mass,
+                      inertia=O.bodies[b].state.inertia[2], vel=(O.bodies[b].state.vel[0], O.bodies[b].state.vel[1]),
+                      angvel=O.bodies[b].state.angVel[2]) for b in ids]
+        expected = ref.solve_step(discs, [dict(point=(0.0, 0.0), normal=(0.0, 1.0))], pairs, DT, (0.0, -G), mu,
+                                  tol=1e-13, max_residual=1e-11, rolling_limit=eta * R)
+        O.step()
+        log = gcd.stepLog()[-1]
+        assert log["status"] == "solved" and log["substeps"] == 1
+        contacts = engine.contacts()
+        pMax = max(e["p"] for e in expected["contacts"])
+        for c, e in zip(contacts, expected["contacts"]):
+            assert c["rollingLimit"] == pytest.approx(eta * R, rel=1e-12)
+            # At 1e-13 gcd's answer is within ~1e-7 of the largest force (~5e-10 without moments).
+            for key in ("p", "q"):
+                assert c[key] == pytest.approx(e[key], abs=5e-7 * pMax), (c["ids"], key, c[key], e[key])
+            assert c["m"] == pytest.approx(e["m"], abs=5e-7 * pMax * R), (c["ids"], c["m"], e["m"])
+            if e["p"] > 1e-3 * pMax:
+                atLimit = abs(e["m"]) > (1 - 1e-6) * eta * R * e["p"]
+                rolling += atLimit and abs(e["u_R"]) > 1e-4
+                held += not atLimit
+        for k, b in enumerate(ids):
+            s = O.bodies[b].state
+            got = (s.vel[0], s.vel[1], s.angVel[2] * R)
+            want = expected["vel"][k] * (1.0, 1.0, R)
+            assert max(abs(a - w) for a, w in zip(got, want)) < 1e-6 * G * DT, (b, got, want)
+    assert rolling >= 12 and held >= 3  # (24 and 3: eight contacts at the limit per step, one held)
