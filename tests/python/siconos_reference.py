@@ -40,16 +40,25 @@ _libc.malloc.restype = ctypes.c_void_p
 _libc.malloc.argtypes = [ctypes.c_size_t]
 
 
-def _set_rolling_limits(problem, values):
-    """Siconos 4.4's Python wrapper cannot set RollingFrictionContactProblem.mu_r (no typemap for its
-    double*): write the pointer into the C struct {int dimension; int numberOfContacts; NumericsMatrix* M;
+def rolling_problem(dimension, W, q, mu, rho):
+    """Siconos' RollingFrictionContactProblem (dimension 3 in 2D, 5 in 3D) of u' = W r + q with friction mu and
+    rolling limits rho per contact. Siconos 4.4's Python wrapper cannot set its mu_r (no typemap for the
+    double*): the pointer is written into the C struct {int dimension; int numberOfContacts; NumericsMatrix* M;
     double* q; double* mu; double* mu_r;} (RollingFrictionContactProblem.h), to memory from malloc, which the
     problem's destructor frees as it frees the others."""
-    n = len(values)
+    problem = sn.RollingFrictionContactProblem()
+    problem.dimension = dimension
+    problem.numberOfContacts = len(mu)
+    problem.M = np.ascontiguousarray(W)
+    problem.q = q.copy()
+    problem.mu = np.asarray(mu, float).copy()
+    n = len(mu)
+    values = [float(x) for x in np.broadcast_to(np.asarray(rho, float), (n,))]
     buf = _libc.malloc(8 * n)
     ctypes.memmove(buf, (ctypes.c_double * n)(*values), 8 * n)
     offset = 2 * ctypes.sizeof(ctypes.c_int) + 3 * ctypes.sizeof(ctypes.c_void_p)
     ctypes.c_void_p.from_address(int(problem.this) + offset).value = buf
+    return problem
 
 
 def _disc_arrays(discs):
@@ -114,13 +123,7 @@ def _own_residual(W, q, r, mu):
 def _solve_rolling(W, q, mu, rho, tol, max_iter, max_residual):
     """Siconos' rolling fc2d NSGS on u' = W r + q, r = (r_N, r_T, r_R) per contact."""
     nc = len(mu)
-    problem = sn.RollingFrictionContactProblem()
-    problem.dimension = 3
-    problem.numberOfContacts = nc
-    problem.M = np.ascontiguousarray(W)
-    problem.q = q.copy()
-    problem.mu = mu.copy()
-    _set_rolling_limits(problem, [float(x) for x in rho])
+    problem = rolling_problem(3, W, q, mu, rho)
     options = sn.SolverOptions(sn.SICONOS_ROLLING_FRICTION_2D_NSGS)
     options.iparam[sn.SICONOS_IPARAM_MAX_ITER] = max_iter
     options.dparam[sn.SICONOS_DPARAM_TOL] = tol

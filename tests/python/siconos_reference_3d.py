@@ -16,9 +16,15 @@ complementary, r_T = -mu r_N u_T / |u_T| where u_T != 0 — Coulomb's law withou
 Impulses act on B through the same Jacobian (on A opposite): v = v_free + M^-1 H r, so u' = W r + q with
   W = H^T M^-1 H,   q = H^T v_free + (g0/dt, 0, 0).
 The impulse on B over the step is r_N n + r_T1 t1 + r_T2 t2 at x_c; the forces are r / dt.
+Rolling resistance (rolling_limit given: Siconos' rolling fc3d): two more components per contact, the
+relative rolling rate u_R = (t1.(w_B - w_A), t2.(w_B - w_A)) (twisting, about n, stays free), and the rolling
+impulse r_R with |r_R| <= rho r_N, rho = rolling_limit [m]; the law adds rho |u_R| to the modified normal
+velocity, so rolling does not dilate either. The impulse turns B by r_R1 t1 + r_R2 t2 (A the opposite).
 """
 import numpy as np
 import siconos.numerics as sn
+
+from siconos_reference import rolling_problem
 
 
 def _skew(d):
@@ -33,11 +39,14 @@ def _frame(n):
     return t1, np.cross(n, t1)
 
 
-def solve_step(spheres, walls, contacts, dt, gravity, mu, tol=1e-12, max_iter=200000, max_residual=1e-9):
+def solve_step(spheres, walls, contacts, dt, gravity, mu, tol=1e-12, max_iter=200000, max_residual=1e-9,
+               rolling_limit=None):
     """One implicit step. spheres: dicts with pos, radius, mass, inertia (3 principal values, the axes those of
     the world: spheres), vel, angvel, fixed (optional). walls: dicts with point and normal (inward). contacts:
     pairs (i, j) of spheres (n from i to j) or (i, ("wall", w)). mu: scalar or one value per contact.
-    Returns {"contacts": [dict(pair, n, gap, force (on j, or on the sphere of a wall contact), p, u_N, u_T)],
+    With rolling_limit (rho [m], scalar or per contact): rolling fc3d NSGS.
+    Returns {"contacts": [dict(pair, n, gap, force (on j, or on the sphere of a wall contact), p, u_N, u_T,
+    moment (the rolling moment on j / the sphere, a 3-vector), u_R)],
     "vel": (ns, 6) array of (v, omega), "info", "iterations", "residual"}.
     Raises RuntimeError if Siconos does not reach max_residual."""
     ns, nc = len(spheres), len(contacts)
@@ -54,7 +63,8 @@ def solve_step(spheres, walls, contacts, dt, gravity, mu, tol=1e-12, max_iter=20
             fext[6 * i:6 * i + 3] = s["mass"] * np.asarray(gravity, float)
     v_free = v0 + dt * minv * fext
 
-    H = np.zeros((6 * ns, 3 * nc))
+    k = 3 if rolling_limit is None else 5  # unknowns per contact: (N, T1, T2) [, R1, R2]
+    H = np.zeros((6 * ns, k * nc))
     geo = []
     for c, (i, j) in enumerate(contacts):
         if isinstance(j, tuple):  # a wall: A = the wall (no unknowns), B = sphere i
@@ -71,34 +81,43 @@ def solve_step(spheres, walls, contacts, dt, gravity, mu, tol=1e-12, max_iter=20
             bodies = [(i, -1.0, spheres[i]["radius"] * n), (j, 1.0, -spheres[j]["radius"] * n)]
         t1, t2 = _frame(n)
         basis = np.vstack([n, t1, t2])  # rows: the local directions
-        for k, sign, arm in bodies:
-            # the velocity v_k + w_k x arm = v_k - arm x w_k of body k's surface point: d / d w_k = -skew(arm)
-            H[6 * k:6 * k + 3, 3 * c:3 * c + 3] = sign * basis.T
-            H[6 * k + 3:6 * k + 6, 3 * c:3 * c + 3] = sign * (-_skew(arm)).T @ basis.T
+        for b, sign, arm in bodies:
+            # the velocity v_b + w_b x arm = v_b - arm x w_b of body b's surface point: d / d w_b = -skew(arm)
+            H[6 * b:6 * b + 3, k * c:k * c + 3] = sign * basis.T
+            H[6 * b + 3:6 * b + 6, k * c:k * c + 3] = sign * (-_skew(arm)).T @ basis.T
+            if k == 5:  # u_R: the tangential components of w_B - w_A
+                H[6 * b + 3:6 * b + 6, k * c + 3:k * c + 5] = sign * basis[1:].T
         geo.append((n, basis, g0))
     W = H.T @ (minv[:, None] * H)
     q = H.T @ v_free
-    q[0::3] += np.array([g[2] for g in geo]) / dt
+    q[0::k] += np.array([g[2] for g in geo]) / dt
     mu = np.broadcast_to(np.asarray(mu, float), (nc,)).copy()
 
-    r, u = np.zeros(3 * nc), np.zeros(3 * nc)
-    options = sn.SolverOptions(sn.SICONOS_FRICTION_3D_NSGS)
+    r, u = np.zeros(k * nc), np.zeros(k * nc)
+    if k == 5:
+        problem = rolling_problem(5, W, q, mu, rolling_limit)
+        options = sn.SolverOptions(sn.SICONOS_ROLLING_FRICTION_3D_NSGS)
+    else:
+        problem = sn.FrictionContactProblem(3, nc, np.ascontiguousarray(W), q.copy(), mu.copy())
+        options = sn.SolverOptions(sn.SICONOS_FRICTION_3D_NSGS)
     options.iparam[sn.SICONOS_IPARAM_MAX_ITER] = max_iter
     options.dparam[sn.SICONOS_DPARAM_TOL] = tol
-    problem = sn.FrictionContactProblem(3, nc, np.ascontiguousarray(W), q.copy(), mu.copy())
-    info = sn.fc3d_driver(problem, r, u, options)
+    info = (sn.rolling_fc3d_driver if k == 5 else sn.fc3d_driver)(problem, r, u, options)
     iterations = int(options.iparam[sn.SICONOS_IPARAM_ITER_DONE])
     residual = float(options.dparam[sn.SICONOS_DPARAM_RESIDU])
     # info = 0 may come with a large error: check the residual too.
     if info != 0 or not residual <= max_residual:
-        raise RuntimeError(f"Siconos fc3d NSGS failed: info={info}, iterations={iterations}, "
+        raise RuntimeError(f"Siconos {'rolling ' if k == 5 else ''}fc3d NSGS failed: info={info}, "
+                           f"iterations={iterations}, "
                            f"residual={residual:.3e} (limit {max_residual:g})")
     v = v_free + minv * (H @ r)
     u = H.T @ v
     out = []
     for c, pair in enumerate(contacts):
         n, basis, g0 = geo[c]
-        rc = r[3 * c:3 * c + 3]
-        out.append(dict(pair=pair, n=n, gap=g0, p=rc[0] / dt, force=basis.T @ rc / dt, u_N=u[3 * c],
-                        u_T=u[3 * c + 1:3 * c + 3]))
+        rc = r[k * c:k * c + 3]
+        rr = r[k * c + 3:k * c + 5] if k == 5 else np.zeros(2)
+        out.append(dict(pair=pair, n=n, gap=g0, p=rc[0] / dt, force=basis.T @ rc / dt, u_N=u[k * c],
+                        u_T=u[k * c + 1:k * c + 3], moment=basis[1:].T @ rr / dt,
+                        u_R=u[k * c + 3:k * c + 5] if k == 5 else np.zeros(2)))
     return dict(contacts=out, vel=v.reshape(ns, 6), info=info, iterations=iterations, residual=residual)

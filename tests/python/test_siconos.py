@@ -151,33 +151,27 @@ def tetrahedralPile(O, mu):
     return ids
 
 
-def test_sliding_sphere_pile_matches_siconos_fc3d(O):
-    # gcd's 3D Coulomb step (nu = 0: the force form with second-order cones) against Siconos' fc3d NSGS, step
-    # after step from gcd's state: the top sphere slides on two of its supports in oblique directions, sticks
-    # on the third, and the base spheres roll outwards on the floor. At gcd's tolerance 1e-10 the two agree to
-    # ~1e-6 of the largest force; with the duality gap s'z alone in the complementarity measure (before the
-    # second-order cones' Jordan vector part was added to it) they agreed only to ~4e-5, the square root.
-    mu = 0.3
-    ids = tetrahedralPile(O, mu)
+def compareSpherePile(O, ids, engine, mu, check, rolling_limit=None):
+    """Three gcd steps of the pile, each compared with Siconos (fc3d, or rolling fc3d with rolling_limit(a, b)
+    the limit [m] of a contact of spheres a, b; b None for the floor) from the same state; check(contacts,
+    expected) is called after each."""
     index = {b: k for k, b in enumerate(ids)}
-    engine = gcd.ContactDynamicsEngine(gravity=(0, 0, -G), tolerance=1e-10, acceptableTolerance=1e-9,
-                                       tangentialCompliance=0.0, dilation=0.0)
-    O.engines = [engine]
-    O.dt = DT
-    slidingSeen = 0
     for _ in range(3):
         before = [(O.bodies[b].state.pos, yade.Vector3(O.bodies[b].state.vel), yade.Vector3(O.bodies[b].state.angVel))
                   for b in ids]
         O.step()
+        contacts = engine.contacts()
         pairs = [(index[c["ids"][0]], ("wall", 0)) if c["wall"] else (index[c["ids"][0]], index[c["ids"][1]])
-                 for c in engine.contacts()]
+                 for c in contacts]
+        limits = None if rolling_limit is None else [
+            rolling_limit(c["ids"][0], None if c["wall"] else c["ids"][1]) for c in contacts]
         for b, (pos, vel, ang) in zip(ids, before):
             O.bodies[b].state.pos, O.bodies[b].state.vel, O.bodies[b].state.angVel = pos, vel, ang
         spheres = [dict(pos=tuple(O.bodies[b].state.pos), radius=O.bodies[b].shape.radius, mass=O.bodies[b].state.mass,
                         inertia=tuple(O.bodies[b].state.inertia), vel=tuple(O.bodies[b].state.vel),
                         angvel=tuple(O.bodies[b].state.angVel)) for b in ids]
         expected = ref3d.solve_step(spheres, [dict(point=(0, 0, 0), normal=(0, 0, 1))], pairs, DT, (0, 0, -G), mu,
-                                    tol=1e-14, max_residual=1e-11)
+                                    tol=1e-14 if limits is None else 1e-12, max_residual=1e-10, rolling_limit=limits)
         O.step()
         log = gcd.stepLog()[-1]
         assert log["status"] == "solved" and log["substeps"] == 1  # one step, as the reference takes it
@@ -187,16 +181,70 @@ def test_sliding_sphere_pile_matches_siconos_fc3d(O):
             q = yade.Vector3(*c["q"])
             force = c["p"] * yade.Vector3(*c["normal"]) + (-q if c["wall"] else q)  # on the second body
             assert (force - yade.Vector3(*e["force"])).norm() < 5e-6 * pMax, (c["ids"], force, e["force"])
-            if c["state"] == "sliding" and c["p"] > 1e-3 * pMax:
-                slip = yade.Vector3(*c["slip"])
-                assert abs(slip[0]) > 1e-3 * slip.norm() and abs(slip[1]) > 1e-3 * slip.norm()  # oblique
-                slidingSeen += 1
+            # gcd's moment acts +m on b, -m on a floor's sphere
+            moment = yade.Vector3(*c["m"]) * (-1 if c["wall"] else 1)
+            assert (moment - yade.Vector3(*e["moment"])).norm() < 5e-6 * pMax * R, (c["ids"], moment, e["moment"])
         for k, b in enumerate(ids):
             s, r = O.bodies[b].state, O.bodies[b].shape.radius
             got = list(s.vel) + [w * r for w in s.angVel]
             want = list(expected["vel"][k][:3]) + [w * r for w in expected["vel"][k][3:]]
             assert max(abs(a - e) for a, e in zip(got, want)) < 1e-5 * G * DT, (b, got, want)
-    assert slidingSeen >= 4  # two sliding contacts on each of the later steps at least
+        check(engine.contacts(), expected)
+
+
+def test_sliding_sphere_pile_matches_siconos_fc3d(O):
+    # gcd's 3D Coulomb step (nu = 0: the force form with second-order cones) against Siconos' fc3d NSGS, step
+    # after step from gcd's state: the top sphere slides on two of its supports in oblique directions, sticks
+    # on the third, and the base spheres roll outwards on the floor. At gcd's tolerance 1e-10 the two agree to
+    # ~1e-6 of the largest force; with the duality gap s'z alone in the complementarity measure (before the
+    # second-order cones' Jordan vector part was added to it) they agreed only to ~4e-5, the square root.
+    mu = 0.3
+    ids = tetrahedralPile(O, mu)
+    engine = gcd.ContactDynamicsEngine(gravity=(0, 0, -G), tolerance=1e-10, acceptableTolerance=1e-9,
+                                       tangentialCompliance=0.0, dilation=0.0)
+    O.engines = [engine]
+    O.dt = DT
+    seen = []
+
+    def check(contacts, expected):
+        pMax = max(e["p"] for e in expected["contacts"])
+        for c in contacts:
+            if c["state"] == "sliding" and c["p"] > 1e-3 * pMax:
+                slip = yade.Vector3(*c["slip"])
+                assert abs(slip[0]) > 1e-3 * slip.norm() and abs(slip[1]) > 1e-3 * slip.norm()  # oblique
+                seen.append(c["ids"])
+
+    compareSpherePile(O, ids, engine, mu, check)
+    assert len(seen) >= 4  # two sliding contacts on each of the later steps at least
+
+
+def test_rolling_sphere_pile_matches_siconos_rolling_fc3d(O):
+    # 3D rolling resistance (eta = 0.01: a moment in the tangent plane up to eta min(r_a, r_b) p, rigid-plastic,
+    # no dilation; twisting free) with Coulomb friction against Siconos' rolling fc3d NSGS on the same pile:
+    # its contacts roll at the moment's limit in oblique directions. Forces, moments and motion agree to ~1e-6
+    # at gcd's 1e-10.
+    mu, eta = 0.3, 0.01
+    ids = tetrahedralPile(O, mu)
+    engine = gcd.ContactDynamicsEngine(gravity=(0, 0, -G), tolerance=1e-10, acceptableTolerance=1e-9,
+                                       tangentialCompliance=0.0, dilation=0.0, rollingResistance=eta)
+    O.engines = [engine]
+    O.dt = DT
+    radius = lambda b: O.bodies[b].shape.radius  # noqa: E731
+    seen = []
+
+    def check(contacts, expected):
+        pMax = max(e["p"] for e in expected["contacts"])
+        for c, e in zip(contacts, expected["contacts"]):
+            limit = eta * (radius(c["ids"][0]) if c["wall"] else min(radius(c["ids"][0]), radius(c["ids"][1])))
+            assert c["rollingLimit"] == pytest.approx(limit, rel=1e-12)
+            moment = yade.Vector3(*e["moment"])
+            if e["p"] > 1e-3 * pMax and moment.norm() > (1 - 1e-6) * limit * e["p"]:
+                assert abs(moment[0]) > 1e-2 * moment.norm() and abs(moment[1]) > 1e-2 * moment.norm()
+                seen.append(c["ids"])
+
+    compareSpherePile(O, ids, engine, mu, check,
+                      lambda a, b: eta * (radius(a) if b is None else min(radius(a), radius(b))))
+    assert len(seen) >= 12  # every loaded contact of the three steps at its rolling limit
 
 
 def test_rolling_resistance_pile_matches_siconos_rolling_fc2d(O):
