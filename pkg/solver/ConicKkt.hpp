@@ -76,6 +76,7 @@ class ConicKkt final : public KktSystem {
   const ConicProblem* pb_ = nullptr;
   Eigen::VectorXd* y_ = nullptr;
   double loadRef_ = 1.0;    ///< largest generalised load (floored): the force reference of the residuals
+  double complementarityRef_ = 1.0;  ///< the force level a gap is weighed against (ConicProblem::loadLevel)
   double dualScale_ = 1.0;  ///< force reference of the dual residual this iteration
   int solves_ = 0;
 

@@ -65,6 +65,7 @@ void ConicProblem::reset(int unknowns) {
   Hupper = SparseUpper{};
   f = Eigen::VectorXd::Zero(n);
   g.resize(0);
+  loadLevel = 0.0;
   rowStart.assign(1, 0);
   dofStart.assign(1, 0);
   valueStart.assign(1, 0);

@@ -50,6 +50,12 @@ struct ConicProblem {
   SparseUpper Hupper;    ///< off-diagonal part of the Hessian (empty for the programs of a step)
   Eigen::VectorXd f;     ///< (n) linear term
   Eigen::VectorXd g;     ///< (m) right-hand side
+  /// The force level of the loads that act on the grains themselves (scaled: their weights and applied forces,
+  /// without the inertial terms of f), or 0 when unknown. The complementarity residual counts a contact's gap
+  /// by its force relative to the contact forces plus this level (KktSystem.hpp, kLoadFloor); without it, by
+  /// the largest entry of f, which in a dynamic step with a short Δt is the grains' momentum and dwarfs their
+  /// weights (docs/formulation.md, "Residuals").
+  double loadLevel = 0.0;
 
   // Block b: rows [rowStart[b], rowStart[b+1]), unknowns dofs[dofStart[b] .. dofStart[b+1]), and its dense
   // row-major local matrix at values[valueStart[b]], size rows_b x dofs_b.

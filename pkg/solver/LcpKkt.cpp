@@ -84,6 +84,7 @@ void LcpKkt::prepare(SolveInfo& info) {
   B_.bind(pb.blocks(), pb.kinStart, pb.dofStart, pb.dofs, pb.kinValueStart, pb.kin, n,
           factorisationThreads(settings_.threads));
   loadRef_ = std::max(infNorm(pb.f), kLoadFloor);
+  complementarityRef_ = pb.loadLevel > 0 ? std::max(pb.loadLevel, kLoadFloor) : loadRef_;
   solves_ = 0;
   wStart_.assign(1, 0);
   for (int b = 0; b < pb.blocks(); ++b) {
@@ -358,7 +359,7 @@ ResidualNorms LcpKkt::residuals(const CompositeCone& cones, const Eigen::VectorX
   r.primal = infNorm(rk_);
   r.dual = std::max(infNorm(rd_), infNorm(rF_)) / dualScale_;
   const double mean = std::max(mu, cones.jordanVectorSum(s, z) / cones.degree());  // as in ConicKkt
-  r.complementarity = mean / (cones.unitDot(s) / cones.degree() + loadRef_);
+  r.complementarity = mean / (cones.unitDot(s) / cones.degree() + complementarityRef_);
   return r;
 }
 

@@ -84,6 +84,7 @@ class LcpKkt final : public KktSystem {
   Eigen::VectorXd* y_ = nullptr;
   Eigen::VectorXd* sigma_ = nullptr;
   double loadRef_ = 1.0;
+  double complementarityRef_ = 1.0;  ///< as ConicKkt's
   double dualScale_ = 1.0;
   int solves_ = 0;
   // The cones of the rows (LcpProblem::coneSizes): groups of rows in order, each one second-order cone or a

@@ -13,6 +13,7 @@ void LcpProblem::reset(int unknowns) {
   H = Eigen::VectorXd::Zero(n);
   Hupper = SparseUpper{};
   f = Eigen::VectorXd::Zero(n);
+  loadLevel = 0.0;
   rowStart.assign(1, 0);
   dofStart.assign(1, 0);
   dofs.clear();

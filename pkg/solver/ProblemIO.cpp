@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -128,6 +129,12 @@ const Setting kSettings[] = {
     {"centralityCorrectors", nullptr, &SolverSettings::centralityCorrectors},
     {"divergenceBound", &SolverSettings::divergenceBound},
 };
+
+void writeLoadLevel(Writer& w, double loadLevel) {
+  if (loadLevel <= 0) return;
+  w.key("load_level");
+  w.number(loadLevel);
+}
 
 void writeSettings(Writer& w, const SolverSettings& s) {
   w.key("tolerance");
@@ -262,12 +269,21 @@ void readHessian(const Json& j, int n, Eigen::VectorXd& diagonal, SparseUpper& u
   if (!rows.empty()) upper = SparseUpper::fromTriplets(n, rows, cols, vals);
 }
 
+// ConicProblem::loadLevel / LcpProblem::loadLevel: optional, >= 0 (absent: 0, the largest entry of f instead).
+double readLoadLevel(const Json& j) {
+  if (!j.contains("load_level")) return 0.0;
+  const double v = toNumber(j.at("load_level"), "load_level");
+  if (!(v >= 0) || !std::isfinite(v)) fail("\"load_level\" must be a finite number >= 0");
+  return v;
+}
+
 void readConic(const Json& j, StoredProblem& out) {
   ConicProblem& pb = out.conic;
   const int n = static_cast<int>(toInteger(field(j, "n"), "n", 0, 1L << 30));
   pb.reset(n);
   readHessian(j, n, pb.H, pb.Hupper);
   pb.f = toVector(numbers(j, "f", n));
+  pb.loadLevel = readLoadLevel(j);
   const Json& a = field(j, "A");
   const long m = toInteger(field(a, "m"), "A.m", 0, 1L << 30);
   const Triplets t = readTriplets(j, "A", m, n);
@@ -337,6 +353,7 @@ void readLcp(const Json& j, StoredProblem& out) {
   pb.reset(n);
   readHessian(j, n, pb.H, pb.Hupper);
   pb.f = toVector(numbers(j, "f", n));
+  pb.loadLevel = readLoadLevel(j);
   const Json& blocks = field(j, "blocks");
   if (!blocks.is_array()) fail("\"blocks\" must be an array");
   std::vector<double> compliance;  // per force component, all blocks
@@ -398,6 +415,7 @@ void writeProblem(const std::string& path, const ConicProblem& pb, const SolverS
   w.integer(pb.n);
   writeTriplets(w, "H", hessian(pb.H, pb.Hupper));
   w.numbers("f", pb.f);
+  writeLoadLevel(w, pb.loadLevel);
   Triplets a;
   for (int b = 0; b < pb.blocks(); ++b) {
     const int nd = pb.dofStart[b + 1] - pb.dofStart[b];
@@ -432,6 +450,7 @@ void writeProblem(const std::string& path, const LcpProblem& pb, const SolverSet
   w.integer(pb.n);
   writeTriplets(w, "H", hessian(pb.H, pb.Hupper));
   w.numbers("f", pb.f);
+  writeLoadLevel(w, pb.loadLevel);
   w.key("blocks");
   w.open('[');
   for (int b = 0; b < pb.blocks(); ++b) {

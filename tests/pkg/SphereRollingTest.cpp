@@ -177,7 +177,9 @@ INSTANTIATE_TEST_SUITE_P(Rules, SphereRollingPacking,
 TEST(SphereRolling, VanishingEtaReproducesTheRollingFreeStep) {
   const SphereScene scene = randomSpherePacking(200, 4, 1.0);
   StepSettings s = sphereStep();
-  s.solver.tolerance = 1e-9;
+  // 3e-9: at 1e-9 the force form's whole step stops at 7e-10 of the complementarity measured against the
+  // spheres' weights (ConicProblem::loadLevel) and is taken in halves, another discretisation.
+  s.solver.tolerance = 3e-9;
   SphereScene tiny = scene;
   for (Sphere& sp : tiny.spheres) sp.rollingResistance = 1e-9;
   for (Plane& w : tiny.walls) w.rollingResistance = 1e-9;

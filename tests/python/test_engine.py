@@ -574,7 +574,8 @@ def test_the_springs_survive_a_failed_step_and_a_change_of_settings(O):
 def test_a_jammed_coulomb_step_is_released_by_a_softer_spring_at_its_jammed_contact(O):
     # The Coulomb column with every step taken whole (no splitting), from one packing, run twice: with
     # releaseJams and without. The two runs are the same step for step until the first step whose solve
-    # jams (which step that is depends on the solver's rounding: the 10th here on 2026-12-25); there the
+    # jams (which step that is depends on the solver's rounding and its residuals: the 6th here since the
+    # complementarity is weighed against the grains' weights, the 10th before); there the
     # released run softens the spring of one to a few contacts, keeps the round only if it lowers the
     # residual, and reports the softened contacts; the rule then holds contact by contact with the softened
     # spring's elastic slip (the springs' remembered forces carried through).
@@ -591,7 +592,7 @@ def test_a_jammed_coulomb_step_is_released_by_a_softer_spring_at_its_jammed_cont
         O.engines = [engine]
         O.dt = 4.0 * tscale / 100
         records = []
-        for _ in range(14):
+        for _ in range(14 if release else len(runs[2])):  # the plain run up to the released run's jam
             O.step()
             d = dict(engine.info())
             assert gcd.stepLog()[-1]["softenedContacts"] == d["softenedContacts"]

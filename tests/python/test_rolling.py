@@ -59,6 +59,32 @@ def test_disc_rolling_on_a_floor_stops_where_the_moment_limit_says(O):
     assert st.pos[0] == pytest.approx(exact - V0 * O.dt / 2, abs=a * O.dt * O.dt)
 
 
+def test_disc_rolling_with_a_short_step_stops_where_the_moment_limit_says_at_the_default_tolerance(O):
+    # A large disc (R = 0.5 m, 1 kg) rolling at 1 m/s with a step short against sqrt(R/g) (dt = 1e-3 s: the
+    # inertial force scale m R / dt^2 is 5e4 times its weight), eta = 0.03 from the engine, at the default
+    # tolerance. The complementarity weighs a contact's gap by its force against the grains' weights
+    # (ConicProblem::loadLevel); against the largest entry of the step's load vector, which here is the disc's
+    # momentum, the steps' normal forces came out up to 2.8 m g and the disc stopped 6 % too far.
+    r, eta, v0, dt = 0.5, 0.03, 1.0, 1e-3
+    mat = O.materials.append(yade.wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=math.atan(0.3),
+                                                   density=1.0 / (math.pi * r * r)))
+    b = utils.sphere((0.0, r, 0.0), r, material=mat)
+    b.state.blockedDOFs = "zXY"
+    i = O.bodies.append(b)
+    st = O.bodies[i].state
+    st.mass, st.inertia = 1.0, (0.5 * r * r,) * 3  # a disc of unit thickness
+    st.vel, st.angVel = (v0, 0, 0), (0, 0, -v0 / r)
+    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=mat))
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0), rollingResistance=eta)]
+    O.dt = dt
+    a = eta * G / 1.5
+    O.run(int(1.2 * v0 / a / dt), True)
+    assert abs(st.vel[0]) < 1e-9
+    exact = v0 * v0 / (2 * a) - v0 * dt / 2  # theta = 1, as in the test above
+    assert st.pos[0] == pytest.approx(exact, rel=1e-2)
+    assert max(r["flowRuleResidual"] for r in gcd.stepLog()) < 1e-5
+
+
 def test_soft_yade_rolling_law_stops_the_same_disc_at_the_same_distance(O):
     """YADE's Law2_ScGeom6D_CohFrictPhys_CohesionMoment (always_use_moment_law, on a Box: there is no 6D
     wall geometry) at E = 1e8 against gcd with a small step: the same stopping distance within 0.5 %."""
@@ -163,7 +189,9 @@ def test_3d_sphere_rolling_obliquely_stops_where_the_moment_limit_says(O):
     st = O.bodies[s].state
     st.vel = (V0 * u[0], V0 * u[1], 0)
     st.angVel = (-V0 * u[1] / R, V0 * u[0] / R, 0)  # e_z x v / r: rolling without slip
-    engine = gcd.ContactDynamicsEngine(gravity=(0, 0, -G), tolerance=1e-9)
+    # 3e-9: at 1e-9, measured against the sphere's weight (the complementarity's force level), a few steps
+    # stop just short of the tolerance and are taken in halves, which changes the discrete distance.
+    engine = gcd.ContactDynamicsEngine(gravity=(0, 0, -G), tolerance=3e-9)
     O.engines = [engine]
     O.dt = 0.005
     O.step()

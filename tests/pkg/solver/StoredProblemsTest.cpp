@@ -111,6 +111,10 @@ TEST(StoredProblems, RoundTripIsBitIdentical) {
     EXPECT_EQ(a.lcp.y, b.lcp.y) << "nu " << nu;
     EXPECT_EQ(a.lcp.sigma, b.lcp.sigma) << "nu " << nu;
     EXPECT_EQ(original.lcp.compliance, back.lcp.compliance) << "nu " << nu;
+    // The dynamic step's load level (ConicProblem::loadLevel) goes with it: the replay's residuals above.
+    const double level = as.forceForm ? original.lcp.loadLevel : original.conic.loadLevel;
+    EXPECT_GT(level, 0.0) << "nu " << nu;
+    EXPECT_EQ(level, as.forceForm ? back.lcp.loadLevel : back.conic.loadLevel) << "nu " << nu;
     if (nu == 0.0 && eta == 0.0) {
       EXPECT_GT(back.lcp.compliance.maxCoeff(), 0.0);
       // A block without "compliance" is rigid, whichever blocks around it have one.
