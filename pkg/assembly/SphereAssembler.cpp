@@ -204,7 +204,7 @@ void assembleSphereStep(const SphereScene& scene, const StepSettings& s, const s
   as.forceForm = forceForm;
   conic.reset(forceForm ? 0 : n);
   lcp.reset(forceForm ? n : 0);
-  conic.loadLevel = lcp.loadLevel = dynamic ? meanForce / F : 0.0;  // as in StepAssembler.cpp
+  conic.loadLevel = lcp.loadLevel = meanForce / F;  // as in StepAssembler.cpp
   Eigen::VectorXd& H = forceForm ? lcp.H : conic.H;
   Eigen::VectorXd& fbar = forceForm ? lcp.f : conic.f;
   const double FL = F * L;

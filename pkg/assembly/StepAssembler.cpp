@@ -170,8 +170,9 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
   conic.reset(force ? 0 : n);
   lcp.reset(force ? n : 0);
   // The grains' own loads, scaled (ConicProblem::loadLevel): in a dynamic step F may be the inertial M-bar L,
-  // far above the weights when dt is short.
-  conic.loadLevel = lcp.loadLevel = dynamic ? meanForce / F : 0.0;
+  // far above the weights when dt is short; in a static increment F is meanForce itself (1), where f's
+  // largest entry is a force-controlled platen's whole force.
+  conic.loadLevel = lcp.loadLevel = meanForce / F;
   Eigen::VectorXd& H = force ? lcp.H : conic.H;
   Eigen::VectorXd& fbar = force ? lcp.f : conic.f;
   const double FL = F * L;

@@ -52,9 +52,9 @@ struct ConicProblem {
   Eigen::VectorXd g;     ///< (m) right-hand side
   /// The force level of the loads that act on the grains themselves (scaled: their weights and applied forces,
   /// without the inertial terms of f), or 0 when unknown. The complementarity residual counts a contact's gap
-  /// by its force relative to the contact forces plus this level (KktSystem.hpp, kLoadFloor); without it, by
-  /// the largest entry of f, which in a dynamic step with a short Δt is the grains' momentum and dwarfs their
-  /// weights (docs/formulation.md, "Residuals").
+  /// by its force relative to the contact forces plus this level (at least kLoadFloor); without it, by the
+  /// largest entry of f, which in a dynamic step with a short dt is the grains' momentum and in a static
+  /// increment a platen's whole force, either dwarfing a contact's (docs/formulation.md, "Residuals").
   double loadLevel = 0.0;
 
   // Block b: rows [rowStart[b], rowStart[b+1]), unknowns dofs[dofStart[b] .. dofStart[b+1]), and its dense

@@ -44,11 +44,7 @@ struct LcpProblem {
   Eigen::VectorXd H;     ///< (n) diagonal of the Hessian, >= 0
   SparseUpper Hupper;    ///< off-diagonal part of the Hessian (empty for the programs of a step)
   Eigen::VectorXd f;     ///< (n) linear term
-  /// The force level of the loads that act on the grains themselves (scaled: their weights and applied forces,
-  /// without the inertial terms of f), or 0 when unknown. The complementarity residual counts a contact's gap
-  /// by its force relative to the contact forces plus this level (ConicProblem::loadLevel); without it, by
-  /// the largest entry of f, which in a dynamic step with a short Δt is the grains' momentum and dwarfs their
-  /// weights (docs/formulation.md, "Residuals").
+  /// The force level of the grains' own loads, as ConicProblem::loadLevel.
   double loadLevel = 0.0;
 
   std::vector<int> rowStart{0};        ///< (blocks + 1) into the complementarity rows (z, kappa)
