@@ -521,6 +521,7 @@ void common(const Result& r, bp::dict& d) {
   d["flowRuleResidual"] = r.flowRuleResidual;
   d["penetration"] = r.penetration;
   d["coneResidual"] = r.coneResidual;
+  d["forceResolution"] = r.forceResolution;
   d["addedContacts"] = r.addedContacts;
   d["softenedContacts"] = r.solve.softenedContacts;
   d["substeps"] = r.substeps;

@@ -107,6 +107,7 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
         assembleStep(scene, s, contacts_, as, conic_, lcp_);
         result.lengthScale = as.lengthScale;
         result.forceScale = as.forceScale;
+        result.forceResolution = std::max(result.forceResolution, forceResolution(s.solver.tolerance, conic_.loadLevel));
       },
       [&] {
         if (export_.active())

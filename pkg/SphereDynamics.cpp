@@ -95,6 +95,7 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
         assembleSphereStep(scene, s, contacts_, as, problem_, lcp_);
         result.lengthScale = as.lengthScale;
         result.forceScale = as.forceScale;
+        result.forceResolution = std::max(result.forceResolution, forceResolution(s.solver.tolerance, problem_.loadLevel));
       },
       [&] {
         if (export_.active())

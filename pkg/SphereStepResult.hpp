@@ -68,6 +68,7 @@ struct SphereStepResult {
   double stepSeconds = 0.0;
   double lengthScale = 0.0;
   double forceScale = 0.0;
+  double forceResolution = 0.0;  ///< as StepResult's
   bool solved() const {
     return solve.status == SolverStatus::Solved || solve.status == SolverStatus::AlmostSolved;
   }

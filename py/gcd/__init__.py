@@ -12,8 +12,8 @@ O.forces), solves one convex program and writes pos, ori, vel and angVel back. S
 import yade  # noqa: F401  (registers YADE's Vector3/Quaternion converters before _gcd loads)
 
 from ._gcd import deposit, depositSpheres
-from .engine import (ContactDynamicsEngine, StepError, info, contacts, stepLog, wallForces, setPlatenForce,
-                     mirrorLoop, SETTINGS)
+from .engine import (ContactDynamicsEngine, StepError, ShortStepWarning, info, contacts, stepLog, wallForces,
+                     setPlatenForce, mirrorLoop, SETTINGS)
 
-__all__ = ["ContactDynamicsEngine", "StepError", "info", "contacts", "stepLog", "wallForces", "setPlatenForce",
-           "mirrorLoop", "deposit", "depositSpheres", "SETTINGS"]
+__all__ = ["ContactDynamicsEngine", "StepError", "ShortStepWarning", "info", "contacts", "stepLog", "wallForces",
+           "setPlatenForce", "mirrorLoop", "deposit", "depositSpheres", "SETTINGS"]

@@ -10,6 +10,7 @@ failed: the retry is that step with the springs of the step before), and start r
 O.iter (a reloaded scene's contacts carry no stored force; their first step stretches the springs again).
 """
 import json
+import warnings
 
 import yade
 from yade import wrapper
@@ -24,6 +25,15 @@ SETTINGS = dict(_gcd.defaults())
 SETTINGS["mirrorInteractions"] = False
 
 _LABEL = "gcdEngine"
+
+#: A step whose tolerance resolves the contact forces more coarsely than this fraction of the grains' weights
+#: (info()["forceResolution"]) is warned about, once per engine session.
+FORCE_RESOLUTION_WARNING = 1e-2
+
+
+class ShortStepWarning(UserWarning):
+    """The time step is so short against sqrt(r / g) that the tolerance no longer resolves the contact forces
+    at the level of the grains' weights (docs/formulation.md, "Residuals")."""
 
 
 class StepError(RuntimeError):
@@ -44,6 +54,7 @@ class _Session:
         self.mirror = settings.get("mirrorInteractions", False)
         self.lastIter = None  # O.iter of the last step taken (a failed one is not), here or in the session before
         self.log = []
+        self.warned = False
 
 
 _sessions = {}
@@ -91,7 +102,18 @@ def _run(label, key):
                   "substeps": d.get("substeps", 1), "softenedContacts": d.get("softenedContacts", 0),
                   "flowRuleResidual": d.get("flowRuleResidual"),
                   "penetration": d.get("penetration"), "coneResidual": d.get("coneResidual"),
-                  "seconds": d.get("stepSeconds")})
+                  "forceResolution": d.get("forceResolution"), "seconds": d.get("stepSeconds")})
+    resolution = d.get("forceResolution") or 0.0
+    if resolution > FORCE_RESOLUTION_WARNING and not s.warned:
+        s.warned = True
+        tolerance = json.loads(key)["tolerance"]
+        warnings.warn(
+            "gcd engine %r at iter %d: O.dt = %g s is short against sqrt(r / g), so tolerance = %g resolves the "
+            "contact forces no better than %.2g of the grains' weights (a gap error of tolerance mean radii moves "
+            "a force by m / dt^2 times it): lengthen the step, or lower the tolerance by %.1g or more and check "
+            "the forces (docs/formulation.md, \"Residuals\")"
+            % (label, O.iter, O.dt, tolerance, resolution, resolution / FORCE_RESOLUTION_WARNING),
+            ShortStepWarning, stacklevel=2)
     if not solved:  # O.iter stays: the retry follows on from lastIter as this step did
         _rearm(O, label)
         raise StepError(

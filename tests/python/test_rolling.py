@@ -78,7 +78,12 @@ def test_disc_rolling_with_a_short_step_stops_where_the_moment_limit_says_at_the
     O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0), rollingResistance=eta)]
     O.dt = dt
     a = eta * G / 1.5
-    O.run(int(1.2 * v0 / a / dt), True)
+    # ... and its single steps' forces are still only good to a few per cent of the weight: the engine says so
+    # (info()["forceResolution"] = tolerance R / (g dt^2) = 0.05), once.
+    with pytest.warns(gcd.ShortStepWarning, match=r"no better than 0.051 of the grains' weights") as caught:
+        O.run(int(1.2 * v0 / a / dt), True)
+    assert len([w for w in caught if issubclass(w.category, gcd.ShortStepWarning)]) == 1
+    assert gcd.info()["forceResolution"] == pytest.approx(1e-6 * r / (G * dt * dt), rel=1e-9)
     assert abs(st.vel[0]) < 1e-9
     exact = v0 * v0 / (2 * a) - v0 * dt / 2  # theta = 1, as in the test above
     assert st.pos[0] == pytest.approx(exact, rel=1e-2)
