@@ -50,6 +50,12 @@ struct DiscState {
   double angVel = 0.0;
 };
 
+/// StepResult::forceResolution of a program with this load level (ConicProblem::loadLevel; 0: unknown, the
+/// tolerance itself).
+inline double forceResolution(double tolerance, double loadLevel) {
+  return loadLevel > 0 && loadLevel < 1 ? tolerance / loadLevel : tolerance;
+}
+
 struct StepResult {
   SolveInfo solve;                      ///< status, iterations, residuals, factorisations, timings
   std::vector<DiscState> discs;         ///< (discs) new state; filled only when solved()

@@ -56,7 +56,7 @@ void ConicKkt::prepare(SolveInfo& info) {
   A_.bind(pb.blocks(), pb.rowStart, pb.dofStart, pb.dofs, pb.valueStart, pb.values, n,
           factorisationThreads(settings_.threads));
   loadRef_ = std::max(infNorm(pb.f), kLoadFloor);
-  complementarityRef_ = pb.loadLevel > 0 ? std::max(pb.loadLevel, kLoadFloor) : loadRef_;
+  complementarityRef_ = complementarityReference(pb.loadLevel, loadRef_);
   solves_ = 0;
   y_->setZero(n);
   for (Eigen::VectorXd* v : {&rd_, &atz_, &hy_, &r1_, &e1_, &cy_, &rhs_, &dy_, &keepDy_, &bestY_, &leastSquaresY_})
@@ -152,10 +152,7 @@ ResidualNorms ConicKkt::residuals(const CompositeCone& cones, const Eigen::Vecto
   ResidualNorms r;
   r.primal = infNorm(rp_);
   r.dual = infNorm(rd_) / dualScale_;
-  // The mean s'z, and the mean vector part of the cones' s o z, which bounds their directions (s'z alone
-  // lets a sliding contact's force and slip be off by the square root of the tolerance).
-  const double mean = std::max(mu, cones.jordanVectorSum(s, z) / cones.degree());
-  r.complementarity = mean / (cones.unitDot(z) / cones.degree() + complementarityRef_);
+  r.complementarity = complementarityResidual(cones, s, z, mu, z, complementarityRef_);
   return r;
 }
 

@@ -44,11 +44,6 @@ void hessianMultiply(const Eigen::VectorXd& diagonal, const SparseUpper& upper, 
 double quadraticObjective(const Eigen::VectorXd& diagonal, const SparseUpper& upper, const Eigen::VectorXd& f,
                           const Eigen::VectorXd& y);
 
-/// StepResult::forceResolution of a program with this load level (0: unknown, the tolerance itself).
-inline double forceResolution(double tolerance, double loadLevel) {
-  return loadLevel > 0 && loadLevel < 1 ? tolerance / loadLevel : tolerance;
-}
-
 struct ConicProblem {
   int n = 0;             ///< unknowns
   Eigen::VectorXd H;     ///< (n) diagonal of the Hessian, >= 0

@@ -29,6 +29,22 @@ constexpr double kLoadFloor = 1e-6;
 
 inline double infNorm(const Eigen::VectorXd& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
 
+/// The force level a gap is weighed against in the complementarity residual: the problem's load level
+/// (ConicProblem::loadLevel) when it has one, else loadRef, the largest generalised load (floored).
+inline double complementarityReference(double loadLevel, double loadRef) {
+  return loadLevel > 0 ? std::max(loadLevel, kLoadFloor) : loadRef;
+}
+
+/// The complementarity residual (docs/formulation.md, "Residuals"): the mean s'z (mu) or, if larger, the mean
+/// vector part of the second-order cones' s o z, which bounds their directions (s'z alone lets a sliding
+/// contact's force and slip be off by the square root of the tolerance), over the mean force plus
+/// `reference` (complementarityReference). `forces`: whichever of s, z holds the contact forces.
+inline double complementarityResidual(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
+                                      double mu, const Eigen::VectorXd& forces, double reference) {
+  const double mean = std::max(mu, cones.jordanVectorSum(s, z) / cones.degree());
+  return mean / (cones.unitDot(forces) / cones.degree() + reference);
+}
+
 /// The unconstrained minimiser of 1/2 y'Hy - f'y from the factorisation of H held by `linear`, y its
 /// first approximation: refined kRefinementSteps times against the unregularised H. Returns the scaled
 /// residual |H y - f| / loadRef; `solves` counts the solves. rhs, dy, hy: workspaces of size n.

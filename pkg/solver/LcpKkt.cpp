@@ -84,7 +84,7 @@ void LcpKkt::prepare(SolveInfo& info) {
   B_.bind(pb.blocks(), pb.kinStart, pb.dofStart, pb.dofs, pb.kinValueStart, pb.kin, n,
           factorisationThreads(settings_.threads));
   loadRef_ = std::max(infNorm(pb.f), kLoadFloor);
-  complementarityRef_ = pb.loadLevel > 0 ? std::max(pb.loadLevel, kLoadFloor) : loadRef_;
+  complementarityRef_ = complementarityReference(pb.loadLevel, loadRef_);
   solves_ = 0;
   wStart_.assign(1, 0);
   for (int b = 0; b < pb.blocks(); ++b) {
@@ -358,8 +358,7 @@ ResidualNorms LcpKkt::residuals(const CompositeCone& cones, const Eigen::VectorX
   ResidualNorms r;
   r.primal = infNorm(rk_);
   r.dual = std::max(infNorm(rd_), infNorm(rF_)) / dualScale_;
-  const double mean = std::max(mu, cones.jordanVectorSum(s, z) / cones.degree());  // as in ConicKkt
-  r.complementarity = mean / (cones.unitDot(s) / cones.degree() + complementarityRef_);
+  r.complementarity = complementarityResidual(cones, s, z, mu, s, complementarityRef_);
   return r;
 }
 
