@@ -68,6 +68,7 @@ const std::vector<Attribute>& table() {
       plain<double>("mechanismBound", [](EngineSettings& e) -> double& { return e.step.mechanismBound; }),
       plain<double>("dilation", [](EngineSettings& e) -> double& { return e.step.dilation; }),
       plain<double>("tangentialCompliance", [](EngineSettings& e) -> double& { return e.step.tangentialCompliance; }),
+      plain<double>("loadLengthFactor", [](EngineSettings& e) -> double& { return e.step.loadLengthFactor; }),
       plain<double>("rollingResistance", [](EngineSettings& e) -> double& { return e.rollingResistance; }),
       plain<int>("maxSplits", [](EngineSettings& e) -> int& { return e.step.maxSplits; }),
       plain<int>("splitAlmostSolved", [](EngineSettings& e) -> int& { return e.step.splitAlmostSolved; }),

@@ -67,7 +67,7 @@ int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& a
   touching.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
   touching.search = s.contacts.pairSearch;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
-  const double L = as.lengthScale;  // the mean radius: the criterion's unit
+  const double L = as.meanRadius;  // the criterion's unit
   if (mayMeetOutsideProgram(swept.discReach, s.contacts.minGap * L)) {
     checker_.find(scene, swept, s.contacts.triangulation, candidates_);
     appendSweptOverlaps(candidates_, scene.discs, swept.discReach, overlaps_);
@@ -167,7 +167,7 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
     scaledForce(c, pScaled, qScaled, &mScaled);
     out.p = as.forceScale * pScaled;
     out.q = as.forceScale * qScaled;
-    out.m = as.forceScale * as.lengthScale * mScaled;
+    out.m = as.forceScale * as.meanRadius * mScaled;  // moments in F R (StepAssembler.hpp)
     out.rollingLimit = as.rollingLimit[c];
     const ContactJacobian J = contactJacobian(scene, pc, as);
     const std::array<double, 6> d = contactDisplacements(pc, as, y);

@@ -57,7 +57,7 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
   touching.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
   touching.search = s.contacts.pairSearch;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
-  const double L = as.lengthScale;  // the mean radius: the criterion's unit
+  const double L = as.meanRadius;  // the criterion's unit
   if (mayMeetOutsideProgram(swept.sphereReach, s.contacts.minGap * L)) {
     checker_.find(scene, swept, s.contacts.triangulation, candidates_);
     appendSweptOverlaps(candidates_, scene.spheres, swept.sphereReach, overlaps_);
@@ -163,7 +163,7 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
     out.p = as.forceScale * f.p;
     out.q = as.forceScale * (f.q1 * t1 + f.q2 * t2);
     out.rollingLimit = as.rollingLimit[c];
-    out.m = as.forceScale * as.lengthScale * (f.m1 * t1 + f.m2 * t2);
+    out.m = as.forceScale * as.meanRadius * (f.m1 * t1 + f.m2 * t2);  // moments in F R
     const SphereJacobian J = sphereJacobian(scene, pc, as, t1, t2);
     const std::array<double, 12> d = sphereContactDisplacements(pc, as, y);
     double closing = J.cN, s1 = J.cT1, s2 = J.cT2, roll1 = 0.0, roll2 = 0.0;

@@ -48,6 +48,15 @@ struct StepSettings {
   /// viscoelastic soft DEM as dt shrinks. Dynamic steps only (the static limit has no inertia to scale it
   /// by: there it is ignored). Range [0, 10].
   double tangentialCompliance = 0.1;
+  /// Dynamic steps: the program's unit of length is the mean radius, or, when the grains' loads move them by
+  /// less than a radius over the step, `loadLengthFactor` times that motion theta a dt^2 (a = the mean load
+  /// per unit mass, gravity and applied forces). The solver's tolerance is relative to this unit: a gap
+  /// error delta moves a force by m delta / (theta dt^2), so in radii the forces of a short step would be
+  /// resolved only to tolerance * r / (theta a dt^2) of the weights (docs/formulation.md, "Scaling"). With
+  /// the unit they are resolved to about tolerance * loadLengthFactor of the weights at any dt. 100: steps
+  /// whose loads move the grains by more than a hundredth of a radius keep the mean radius (the program
+  /// unchanged); 0: always the mean radius. Range [0, 1e6].
+  double loadLengthFactor = 100.0;
   ContactSettings contacts;
   SolverSettings solver;
   /// Static limit only: a small inertia epsilon on every disc unknown (scaled units: the force scale per

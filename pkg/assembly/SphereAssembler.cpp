@@ -132,15 +132,16 @@ void assembleSphereStep(const SphereScene& scene, const StepSettings& s, const s
   const bool dynamic = s.mode == StepMode::Dynamic;
   const double hFactor = dynamic ? 1.0 / (s.theta * s.dt * s.dt) : 0.0;  // M-bar = M / (theta dt^2), eq. (5)
 
-  // Scales, as in 2D.
-  const double L = meanRadius(scene);
-  double meanMbarL = 0.0, meanForce = 0.0;
+  // Scales, as in 2D: the length unit L (the mean radius R, or the loads' motion over a short step),
+  // rotations in L / R radians, forces in F, rolling moments in F R.
+  const double R = meanRadius(scene);
+  double meanMass = 0.0, meanForce = 0.0;
   const int counted = scaleGrains(scene.spheres, [&](const Sphere& sp) {  // the spheres that move
-    meanMbarL += sp.mass * hFactor * L;
+    meanMass += sp.mass;
     meanForce += (sp.force + sp.mass * s.gravity).norm();
   });
   if (counted > 0) {
-    meanMbarL /= counted;
+    meanMass /= counted;
     meanForce /= counted;
   }
   // A platen's force spreads over about n^(2/3) contacts.
@@ -149,9 +150,15 @@ void assembleSphereStep(const SphereScene& scene, const StepSettings& s, const s
     if (w.forceControlled)
       platenForce = std::max(platenForce, std::abs(w.force) / std::cbrt(std::max(ns, 1)) / std::cbrt(std::max(ns, 1)));
   meanForce = std::max(meanForce, platenForce);
+  const double L = dynamic ? programLengthUnit(R, meanMass, meanForce, s.theta, s.dt, s.loadLengthFactor) : R;
+  const double rotationUnit = L / R;  // 1 unless the step is short
+  double meanMbarL = 0.0;
+  scaleGrains(scene.spheres, [&](const Sphere& sp) { meanMbarL += sp.mass * hFactor * L; });
+  if (counted > 0) meanMbarL /= counted;
   double F = dynamic ? std::max(meanMbarL, meanForce) : meanForce;
   if (!(F > 0) || !std::isfinite(F)) F = 1.0;
   as.lengthScale = L;
+  as.meanRadius = R;
   as.forceScale = F;
 
   // Unknowns and prescribed motion.
@@ -173,7 +180,7 @@ void assembleSphereStep(const SphereScene& scene, const StepSettings& s, const s
         as.prescribed[i][3 + k] = prescribedRotation(sp, k, s);
       } else {
         as.unknown[i][3 + k] = static_cast<int>(as.dofScale.size());
-        as.dofScale.push_back(1.0);
+        as.dofScale.push_back(rotationUnit);
       }
     }
   }
@@ -273,8 +280,8 @@ void assembleSphereStep(const SphereScene& scene, const StepSettings& s, const s
       bn[nfree] = J.BN[k] * sc;
       bt1[nfree] = friction ? J.BT1[k] * sc : 0.0;
       bt2[nfree] = friction ? J.BT2[k] * sc : 0.0;
-      br1[nfree] = rolling ? J.BR1[k] * as.dofScale[u] : 0.0;  // radians: no length scale
-      br2[nfree] = rolling ? J.BR2[k] * as.dofScale[u] : 0.0;
+      br1[nfree] = rolling ? J.BR1[k] * as.dofScale[u] / rotationUnit : 0.0;  // in L / R radians
+      br2[nfree] = rolling ? J.BR2[k] * as.dofScale[u] / rotationUnit : 0.0;
       freeRolling = freeRolling || br1[nfree] != 0.0 || br2[nfree] != 0.0;
       ++nfree;
     }
@@ -290,9 +297,9 @@ void assembleSphereStep(const SphereScene& scene, const StepSettings& s, const s
         rowsB[3 * nfree + k] = br1[k];
         rowsB[4 * nfree + k] = br2[k];
       }
-      const double offsets[5] = {(pc.gap - cN) / L, -cT1 / L, -cT2 / L, -cR1, -cR2};
+      const double offsets[5] = {(pc.gap - cN) / L, -cT1 / L, -cT2 / L, -cR1 / rotationUnit, -cR2 / rotationUnit};
       if (friction && as.rollingLimit[c] > 0) {
-        const double rho = as.rollingLimit[c] / L;
+        const double rho = as.rollingLimit[c] / R;  // the moment in F R
         // k x r row-major (p, q1, q2, m1, m2 rows); columns: the friction cone's three rows, the rolling
         // cone's three, then p >= 0. The rolling cone's flow has no p part: no dilation from rolling.
         const double phi[35] = {-mu, 0.0, 0.0, -rho, 0.0, 0.0, -1.0,  //

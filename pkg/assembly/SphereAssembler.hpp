@@ -41,7 +41,8 @@
 namespace gcd {
 
 struct SphereAssembly {
-  double lengthScale = 1.0;                       ///< L
+  double lengthScale = 1.0;                       ///< L, the program's length unit (StepAssembler.hpp)
+  double meanRadius = 1.0;                        ///< R, the unit of the settings in mean radii
   double forceScale = 1.0;                        ///< F
   std::vector<std::array<int, 6>> unknown;        ///< (spheres) unknown of (x, y, z, phi_x, phi_y, phi_z), or -1
   std::vector<std::array<double, 6>> prescribed;  ///< (spheres) displacement of prescribed DOFs

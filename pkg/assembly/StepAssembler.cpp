@@ -96,15 +96,16 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
   const bool dynamic = s.mode == StepMode::Dynamic;
   const double hFactor = dynamic ? 1.0 / (s.theta * s.dt * s.dt) : 0.0;  // M-bar = M / (theta dt^2), eq. (5)
 
-  // Scales.
-  const double L = meanRadius(scene);
-  double meanMbarL = 0.0, meanForce = 0.0;
+  // Scales: the length unit L (the mean radius R, or the loads' motion over a short step), rotations in
+  // L / R radians, forces in F.
+  const double R = meanRadius(scene);
+  double meanMass = 0.0, meanForce = 0.0;
   const int counted = scaleGrains(scene.discs, [&](const Disc& d) {  // the discs that move
-    meanMbarL += d.mass * hFactor * L;
+    meanMass += d.mass;
     meanForce += (d.force + d.mass * s.gravity.head<2>()).norm();
   });
   if (counted > 0) {
-    meanMbarL /= counted;
+    meanMass /= counted;
     meanForce /= counted;
   }
   // A platen's force spreads over about sqrt(n) contacts.
@@ -112,9 +113,15 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
   for (const Wall& w : scene.walls)
     if (w.forceControlled) platenForce = std::max(platenForce, std::abs(w.force) / std::sqrt(std::max(nd, 1)));
   meanForce = std::max(meanForce, platenForce);
+  const double L = dynamic ? programLengthUnit(R, meanMass, meanForce, s.theta, s.dt, s.loadLengthFactor) : R;
+  const double rotationUnit = L / R;  // 1 unless the step is short
+  double meanMbarL = 0.0;
+  scaleGrains(scene.discs, [&](const Disc& d) { meanMbarL += d.mass * hFactor * L; });
+  if (counted > 0) meanMbarL /= counted;
   double F = dynamic ? std::max(meanMbarL, meanForce) : meanForce;
   if (!(F > 0) || !std::isfinite(F)) F = 1.0;
   as.lengthScale = L;
+  as.meanRadius = R;
   as.forceScale = F;
 
   // Unknowns and prescribed motion.
@@ -135,7 +142,7 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
       as.prescribed[i][2] = prescribedRotation(d, s);
     } else {
       as.unknown[i][2] = static_cast<int>(as.dofScale.size());
-      as.dofScale.push_back(1.0);
+      as.dofScale.push_back(rotationUnit);
     }
   }
   as.wallDisplacement.resize(scene.walls.size());
@@ -211,9 +218,9 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
   // LcpProblem.hpp instead: per contact the forces (p, q), the kinematic rows (BN, BT) and the rows
   //     q - mu p <= 0, -q - mu p <= 0 (flow (-nu, +-1): the normal gap opens by nu |slip|), -p <= 0,
   // the last one closing the problem at nu = 0 (paper 4.1) and harmless above (|q| <= mu p implies it).
-  // With rolling resistance a third component, the moment m (scaled by F L) against the relative rolling
-  // BR (radians), and the rows m - rho p <= 0, -m - rho p <= 0 with flow (0, 0, +-1): the moment does not
-  // open the contact (docs/formulation.md, "Rolling resistance").
+  // With rolling resistance a third component, the moment m (scaled by F R = F L / rotationUnit) against the
+  // relative rolling BR (in rotationUnit radians), and the rows m - rho p <= 0, -m - rho p <= 0 with flow
+  // (0, 0, +-1): the moment does not open the contact (docs/formulation.md, "Rolling resistance").
   int dofs[6];
   double bn[6], bt[6], br[6];
   for (size_t c = 0; c < contacts.size(); ++c) {
@@ -242,7 +249,7 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
       dofs[nfree] = u;
       bn[nfree] = J.BN[k] * sc;
       bt[nfree] = friction ? J.BT[k] * sc : 0.0;
-      br[nfree] = rolling ? J.BR[k] * as.dofScale[u] : 0.0;  // radians: no length scale
+      br[nfree] = rolling ? J.BR[k] * as.dofScale[u] / rotationUnit : 0.0;  // in L / R radians
       freeRolling = freeRolling || br[nfree] != 0.0;
       ++nfree;
     }
@@ -256,9 +263,9 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
         rowsB[2 * nfree + k] = br[k];
       }
       // kinematics: (closing - gap, slip, rolling) = B y - c
-      const double offsets[3] = {(pc.gap - cN) / L, -cT / L, -cR};
+      const double offsets[3] = {(pc.gap - cN) / L, -cT / L, -cR / rotationUnit};
       if (friction && as.rollingLimit[c] > 0) {
-        const double rho = as.rollingLimit[c] / L;
+        const double rho = as.rollingLimit[c] / R;  // the moment in F R
         // k x r row-major: N row, T row, R row; rows: slide +, slide -, p >= 0, roll +, roll -
         const double phi[15] = {-mu, -mu, -1.0, -rho, -rho, 1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0};
         const double psi[15] = {-nu, -nu, -1.0, 0.0, 0.0, 1.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0};

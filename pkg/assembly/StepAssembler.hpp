@@ -5,8 +5,10 @@
 // (blocked ones, moving with vel * dt; rotations under ContactModel::RotationsLocked, fixed; rotations of
 // frictionless discs, ballistic) and wall motions are constants moved to the right-hand side.
 //
-// Scaling: lengths in L = mean radius, rotations in radians, forces in F (dynamic: the larger of the mean
-// m-bar L and the mean external force; static: the mean external force, 1 if none). A scaled unknown
+// Scaling: lengths in L (the mean radius R; in a short dynamic step the loads' motion theta a dt^2 times
+// StepSettings::loadLengthFactor when that is shorter), rotations in L / R radians, forces in F (dynamic: the
+// larger of the mean m-bar L and the mean external force; static: the mean external force, 1 if none),
+// rolling moments in F R. A scaled unknown
 // y^_k = y_k / dofScale_k, rows A^ = A diag(dofScale) / L, g^ = g / L, H^ = H dofScale^2 / (F L),
 // f^ = f dofScale / (F L); the multipliers come back as lambda = F lambda^.
 #pragma once
@@ -27,7 +29,8 @@
 namespace gcd {
 
 struct StepAssembly {
-  double lengthScale = 1.0;                       ///< L
+  double lengthScale = 1.0;                       ///< L, the program's length unit
+  double meanRadius = 1.0;                        ///< R, the unit of the settings in mean radii
   double forceScale = 1.0;                        ///< F
   std::vector<std::array<int, 3>> unknown;        ///< (discs) unknown of (x, y, phi), or -1 if prescribed
   std::vector<std::array<double, 3>> prescribed;  ///< (discs) displacement of prescribed DOFs

@@ -4,6 +4,7 @@
 
 #include "InputError.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <vector>
 
@@ -35,6 +36,16 @@ double meanRadiusOf(const std::vector<Grain>& grains) {
   double sum = 0.0;
   const int count = scaleGrains(grains, [&](const Grain& g) { sum += g.radius; });
   return count > 0 ? sum / count : 1.0;
+}
+
+/// The length unit of a step's program (StepSettings::loadLengthFactor, docs/formulation.md "Scaling"): the
+/// mean radius rMean, or factor * theta dt^2 * meanForce / meanMass when that is shorter (a dynamic step in
+/// which the loads move the grains by less than rMean / factor). rMean when there is no load or factor is 0.
+inline double programLengthUnit(double rMean, double meanMass, double meanForce, double theta, double dt,
+                                double factor) {
+  if (!(factor > 0) || !(dt > 0) || !(meanForce > 0) || !(meanMass > 0)) return rMean;
+  const double loadStep = factor * theta * dt * dt * meanForce / meanMass;
+  return std::isfinite(loadStep) && loadStep < rMean ? loadStep : rMean;
 }
 
 /// The gap criterion of a pair whose members move by ui and uj over the step (PotentialContacts.hpp):

@@ -125,6 +125,8 @@ void validateSettings(const StepSettings& s) {
     fail(who, "dilation", s.dilation, "[0, inf) for non-associated sliding, or negative for associated sliding");
   if (!(s.tangentialCompliance >= 0 && s.tangentialCompliance <= 10))
     fail(who, "tangentialCompliance", s.tangentialCompliance, "[0, 10]");
+  if (!(s.loadLengthFactor >= 0 && s.loadLengthFactor <= 1e6))
+    fail(who, "loadLengthFactor", s.loadLengthFactor, "[0, 1e6]");
   if (!(s.staticRegularization >= 0 && s.staticRegularization <= 1e-2))
     fail(who, "staticRegularization", s.staticRegularization, "[0, 1e-2]");
   if (!(s.mechanismBound > 0)) fail(who, "mechanismBound", s.mechanismBound, "(0, inf)");

@@ -32,8 +32,9 @@ FORCE_RESOLUTION_WARNING = 1e-2
 
 
 class ShortStepWarning(UserWarning):
-    """The time step is so short against sqrt(r / g) that the tolerance no longer resolves the contact forces
-    at the level of the grains' weights (docs/formulation.md, "Residuals")."""
+    """The tolerance, in the program's length unit, does not resolve the contact forces at the level of the
+    grains' weights: a step short against sqrt(r / g) with loadLengthFactor 0 or large, or a loose tolerance
+    (docs/formulation.md, "Scaling" and "Residuals")."""
 
 
 class StepError(RuntimeError):
@@ -106,13 +107,15 @@ def _run(label, key):
     resolution = d.get("forceResolution") or 0.0
     if resolution > FORCE_RESOLUTION_WARNING and not s.warned:
         s.warned = True
-        tolerance = json.loads(key)["tolerance"]
+        opts = json.loads(key)
         warnings.warn(
-            "gcd engine %r at iter %d: O.dt = %g s is short against sqrt(r / g), so tolerance = %g resolves the "
-            "contact forces no better than %.2g of the grains' weights (a gap error of tolerance mean radii moves "
-            "a force by m / dt^2 times it): lengthen the step, or lower the tolerance by %.1g or more and check "
-            "the forces (docs/formulation.md, \"Residuals\")"
-            % (label, O.iter, O.dt, tolerance, resolution, resolution / FORCE_RESOLUTION_WARNING),
+            "gcd engine %r at iter %d: with O.dt = %g s, tolerance = %g and loadLengthFactor = %g the contact "
+            "forces are resolved no better than %.2g of the grains' weights (a gap error of one tolerance of the "
+            "program's length unit moves a force by m / (theta dt^2) times it): set loadLengthFactor to 100 (the "
+            "default: the unit follows the loads' motion over a short step) or lower the tolerance by %.1g or "
+            "more (docs/formulation.md, \"Scaling\")"
+            % (label, O.iter, O.dt, opts["tolerance"], opts["loadLengthFactor"], resolution,
+               resolution / FORCE_RESOLUTION_WARNING),
             ShortStepWarning, stacklevel=2)
     if not solved:  # O.iter stays: the retry follows on from lastIter as this step did
         _rearm(O, label)

@@ -31,6 +31,9 @@ struct RollingSphere {
     settings.dt = 0.01;
     settings.gravity = kG * std::sin(beta) * down - kG * std::cos(beta) * Vec3::UnitZ();
     settings.solver.tolerance = 1e-10;
+    // 1e-10 of a radius: in the loads' unit (StepSettings::loadLengthFactor, 0.1 m at this dt) the force
+    // form's directions run out of precision near 1e-8 of the step's motion before 1e-10 of the unit.
+    settings.loadLengthFactor = 0.0;
   }
   // Rolling acceleration down the slope: g (sin beta - eta cos beta) / (1 + J / (m r^2)).
   static double rollingAcceleration(double eta, double beta) {
@@ -82,6 +85,36 @@ TEST(SphereRolling, SphereOnAFloorStopsAfterTheDistanceTheMomentLimitGives) {
   }
   EXPECT_NEAR((scene.spheres[0].pos - x0).dot(u), a * dt * dt * (N - 1) * (N - 1) / 2.0, 1e-6 * v0 * v0 / a);
   EXPECT_NEAR((scene.spheres[0].pos - x0).cross(u).norm(), 0.0, 1e-9);
+}
+
+// The same sphere with a soft-DEM step (dt = 1e-5 s: m r / dt^2 is 5e8 times its weight) at the default
+// tolerance and length unit: its contact carries its weight and the moment limit decelerates it by a dt per
+// step. With gaps in mean radii (loadLengthFactor = 0) the normal force came out at hundreds of weights.
+TEST(SphereRolling, ShortStepsCarryTheWeightAtTheDefaultTolerance) {
+  const double eta = 0.1, r = RollingSphere::r;
+  const Vec3 u = Vec3(2.0, -1.0, 0.0).normalized();
+  RollingSphere rs(eta, 0.0, u);
+  rs.settings.solver.tolerance = StepSettings{}.solver.tolerance;
+  rs.settings.loadLengthFactor = StepSettings{}.loadLengthFactor;
+  rs.settings.dt = 1e-5;
+  const double a = -RollingSphere::rollingAcceleration(eta, 0.0), dt = rs.settings.dt, v0 = 1.0;
+  SphereScene& scene = rs.scene;
+  scene.spheres[0].vel = v0 * u;
+  scene.spheres[0].angVel = Vec3::UnitZ().cross(u) * (v0 / r);
+  SphereDynamics dyn(rs.settings);
+  const double weight = scene.spheres[0].mass * kG;
+  for (int k = 1; k <= 20; ++k) {
+    const SphereStepResult res = dyn.step(scene);
+    ASSERT_EQ(res.solve.status, SolverStatus::Solved) << "step " << k;
+    EXPECT_LE(res.forceResolution, 1e-4);
+    const SphereContactResult& c = res.contacts[0];
+    EXPECT_NEAR(c.p, weight, 1e-3 * weight) << "step " << k;
+    EXPECT_NEAR(c.m.norm(), eta * r * c.p, 1e-3 * eta * r * c.p);
+    // forces to 1e-4 of the weight: the velocity to 1e-4 g dt per step
+    EXPECT_NEAR((res.spheres[0].vel - (v0 - k * a * dt) * u).norm(), 0.0, 1e-4 * kG * dt * k) << "step " << k;
+    EXPECT_NEAR(res.spheres[0].pos.z(), r, 1e-3 * kG * dt * dt) << "no lift-off";
+    SphereDynamics::apply(res, scene);
+  }
 }
 
 // On an incline a sphere is held by the moment while tan(beta) <= eta; above it rolls straight down with

@@ -1,6 +1,7 @@
 """Rolling resistance from YADE's own materials (CohFrictMat.etaRoll with momentRotationLaw), checked against
 the analytic stopping distance and against YADE's soft rolling-resistance law on the same disc."""
 import math
+import warnings
 
 import pytest
 
@@ -59,35 +60,82 @@ def test_disc_rolling_on_a_floor_stops_where_the_moment_limit_says(O):
     assert st.pos[0] == pytest.approx(exact - V0 * O.dt / 2, abs=a * O.dt * O.dt)
 
 
-def test_disc_rolling_with_a_short_step_stops_where_the_moment_limit_says_at_the_default_tolerance(O):
-    # A large disc (R = 0.5 m, 1 kg) rolling at 1 m/s with a step short against sqrt(R/g) (dt = 1e-3 s: the
-    # inertial force scale m R / dt^2 is 5e4 times its weight), eta = 0.03 from the engine, at the default
-    # tolerance. The complementarity weighs a contact's gap by its force against the grains' weights
-    # (ConicProblem::loadLevel); against the largest entry of the step's load vector, which here is the disc's
-    # momentum, the steps' normal forces came out up to 2.8 m g and the disc stopped 6 % too far.
-    r, eta, v0, dt = 0.5, 0.03, 1.0, 1e-3
+def large_rolling_disc(O, r, v0):
+    """A disc of radius r, 1 kg and unit thickness (a sphere moving in the xy plane) on the floor y = 0,
+    rolling at v0 along x; its state."""
     mat = O.materials.append(yade.wrapper.FrictMat(young=1e7, poisson=0.3, frictionAngle=math.atan(0.3),
                                                    density=1.0 / (math.pi * r * r)))
     b = utils.sphere((0.0, r, 0.0), r, material=mat)
     b.state.blockedDOFs = "zXY"
-    i = O.bodies.append(b)
-    st = O.bodies[i].state
-    st.mass, st.inertia = 1.0, (0.5 * r * r,) * 3  # a disc of unit thickness
+    st = O.bodies[O.bodies.append(b)].state
+    st.mass, st.inertia = 1.0, (0.5 * r * r,) * 3
     st.vel, st.angVel = (v0, 0, 0), (0, 0, -v0 / r)
     O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=mat))
-    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0), rollingResistance=eta)]
+    return st
+
+
+def roll_short_steps(O, dt, steps, rel):
+    """The large disc (R = 0.5 m, 1 kg) rolling at 1 m/s, eta = 0.03 from the engine, default tolerance, for
+    `steps` steps of dt, each checked: the floor carries the weight (to rel), the moment is at its limit, the
+    velocity drops by the moment's deceleration a dt per step (forces to 1e-4 m g), no slip, no lift-off, and
+    no ShortStepWarning. Returns the disc's state and a."""
+    r, eta, v0 = 0.5, 0.03, 1.0
+    st = large_rolling_disc(O, r, v0)
+    engine = gcd.ContactDynamicsEngine(gravity=(0, -G, 0), rollingResistance=eta)
+    O.engines = [engine]
     O.dt = dt
     a = eta * G / 1.5
-    # ... and its single steps' forces are still only good to a few per cent of the weight: the engine says so
-    # (info()["forceResolution"] = tolerance R / (g dt^2) = 0.05), once.
-    with pytest.warns(gcd.ShortStepWarning, match=r"no better than 0.051 of the grains' weights") as caught:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", gcd.ShortStepWarning)
+        for k in range(1, steps + 1):
+            O.step()
+            c = engine.contacts()[0]
+            assert gcd.stepLog()[-1]["status"] == "solved"
+            assert c["p"] == pytest.approx(G, rel=rel)  # m g: the disc rests on the floor
+            assert c["m"] == pytest.approx(-eta * r * c["p"], rel=rel)  # rolling at the moment's limit
+            assert st.vel[0] == pytest.approx(v0 - k * a * dt, abs=1e-4 * G * dt * k)
+            # no slip: per step below 1e-5 of the length unit 100 g dt^2
+            assert st.angVel[2] * r == pytest.approx(-st.vel[0], abs=1e-3 * G * dt)
+            assert st.pos[1] == pytest.approx(r, abs=1e-3 * G * dt * dt)  # no lift-off
+    assert gcd.info()["forceResolution"] == pytest.approx(1e-6 * 100, rel=1e-9)
+    return st, a
+
+
+def test_disc_rolling_with_a_short_step_stops_where_the_moment_limit_says_at_the_default_tolerance(O):
+    # dt = 1e-3 s: the inertial force scale m R / dt^2 is 5e4 times the disc's weight. The complementarity
+    # weighs a contact's gap by its force against the grains' weights (ConicProblem::loadLevel); against the
+    # largest entry of the step's load vector, which here is the disc's momentum, the steps' normal forces came
+    # out up to 2.8 m g and the disc stopped 6 % too far. With gaps in mean radii its forces were good only to
+    # tolerance R / (g dt^2) = 5 % of the weight (p = 0.965 m g, the disc floating 4e-7 m above the floor); in
+    # the loads' unit (StepSettings::loadLengthFactor) to 1e-4.
+    dt, v0 = 1e-3, 1.0
+    st, a = roll_short_steps(O, dt, 10, 1e-4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", gcd.ShortStepWarning)
         O.run(int(1.2 * v0 / a / dt), True)
-    assert len([w for w in caught if issubclass(w.category, gcd.ShortStepWarning)]) == 1
-    assert gcd.info()["forceResolution"] == pytest.approx(1e-6 * r / (G * dt * dt), rel=1e-9)
     assert abs(st.vel[0]) < 1e-9
     exact = v0 * v0 / (2 * a) - v0 * dt / 2  # theta = 1, as in the test above
-    assert st.pos[0] == pytest.approx(exact, rel=1e-2)
+    assert st.pos[0] == pytest.approx(exact, rel=1e-4)
     assert max(r["flowRuleResidual"] for r in gcd.stepLog()) < 1e-5
+
+
+def test_disc_rolling_with_a_very_short_step_keeps_its_weight_on_the_floor(O):
+    # The same disc with a soft-DEM step (dt = 1e-5 s, m R / dt^2 = 5e8 m g). In mean radii the steps' normal
+    # forces came out at 590 m g and it rolled 25 % too far; in the loads' unit they are the weight.
+    roll_short_steps(O, 1e-5, 20, 1e-3)
+
+
+def test_short_step_in_mean_radii_is_warned_about_once(O):
+    # With the length unit held at the mean radius (loadLengthFactor=0) the same disc's forces are resolved
+    # only to tolerance R / (g dt^2) = 5 % of its weight (p = 0.965 m g): the engine says so, once.
+    r, dt = 0.5, 1e-3
+    large_rolling_disc(O, r, 0.0)
+    O.engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0), rollingResistance=0.03, loadLengthFactor=0.0)]
+    O.dt = dt
+    with pytest.warns(gcd.ShortStepWarning, match=r"no better than 0.051 of the grains' weights") as caught:
+        O.run(5, True)
+    assert len([w for w in caught if issubclass(w.category, gcd.ShortStepWarning)]) == 1
+    assert gcd.info()["forceResolution"] == pytest.approx(1e-6 * r / (G * dt * dt), rel=1e-9)
 
 
 def test_soft_yade_rolling_law_stops_the_same_disc_at_the_same_distance(O):

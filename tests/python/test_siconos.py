@@ -200,7 +200,10 @@ def test_sliding_sphere_pile_matches_siconos_fc3d(O):
     # second-order cones' Jordan vector part was added to it) they agreed only to ~4e-5, the square root.
     mu = 0.3
     ids = tetrahedralPile(O, mu)
+    # 1e-10 of a radius (loadLengthFactor=0): in the loads' unit (0.1 m here) the force form's directions run
+    # out of precision near 1e-8 of the step's motion, before 1e-10 of that unit.
     engine = gcd.ContactDynamicsEngine(gravity=(0, 0, -G), tolerance=1e-10, acceptableTolerance=1e-9,
+                                       loadLengthFactor=0.0,
                                        tangentialCompliance=0.0, dilation=0.0)
     O.engines = [engine]
     O.dt = DT
@@ -225,7 +228,10 @@ def test_rolling_sphere_pile_matches_siconos_rolling_fc3d(O):
     # at gcd's 1e-10.
     mu, eta = 0.3, 0.01
     ids = tetrahedralPile(O, mu)
+    # 1e-10 of a radius (loadLengthFactor=0): in the loads' unit (0.1 m here) the force form's directions run
+    # out of precision near 1e-8 of the step's motion, before 1e-10 of that unit.
     engine = gcd.ContactDynamicsEngine(gravity=(0, 0, -G), tolerance=1e-10, acceptableTolerance=1e-9,
+                                       loadLengthFactor=0.0,
                                        tangentialCompliance=0.0, dilation=0.0, rollingResistance=eta)
     O.engines = [engine]
     O.dt = DT
