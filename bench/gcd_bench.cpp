@@ -25,6 +25,7 @@
 //                OpenMP's thread count; the JSON prints the threads taken)
 //   options: --triangulation regular|delaunay, --steps K (K steps, figures of the last), --seed S,
 //            --dilation NU (non-associated sliding: the force form with a sparse LU), --tangential-compliance EPS,
+//            --load-length-factor K (StepSettings::loadLengthFactor: the length unit of a short step),
 //            --rolling-resistance ETA (every disc or sphere and wall, docs/formulation.md "Rolling resistance"),
 //            --split-almost-solved L (StepSettings::splitAlmostSolved: levels of halves tried for an AlmostSolved step),
 //            --release-jams R (StepSettings::releaseJams: rounds of softened springs at jammed contacts),
@@ -69,6 +70,7 @@ struct Options {
   unsigned long seed = 7;
   double dilation = -1.0;
   double tangentialCompliance = gcd::StepSettings{}.tangentialCompliance;
+  double loadLengthFactor = gcd::StepSettings{}.loadLengthFactor;
   double rollingResistance = 0.0;
   int splitAlmostSolved = gcd::StepSettings{}.splitAlmostSolved;
   int releaseJams = gcd::StepSettings{}.releaseJams;
@@ -118,6 +120,8 @@ Options parse(int argc, char** argv) {
       o.dilation = std::atof(value().c_str());
     } else if (arg == "--tangential-compliance") {
       o.tangentialCompliance = std::atof(value().c_str());
+    } else if (arg == "--load-length-factor") {
+      o.loadLengthFactor = std::atof(value().c_str());
     } else if (arg == "--rolling-resistance") {
       o.rollingResistance = std::atof(value().c_str());
     } else if (arg == "--split-almost-solved") {
@@ -156,7 +160,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--rolling-resistance ETA] [--split-almost-solved L] [--release-jams R] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--centrality-correctors K] [--pair-search auto|triangulation|grid] [--reuse-ordering] [--warm-up] [--threads N]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--load-length-factor K] [--rolling-resistance ETA] [--split-almost-solved L] [--release-jams R] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--centrality-correctors K] [--pair-search auto|triangulation|grid] [--reuse-ordering] [--warm-up] [--threads N]\n");
       std::exit(2);
     }
   }
@@ -247,6 +251,7 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   settings.contacts.triangulation = opt.triangulation;
   settings.dilation = opt.dilation;
   settings.tangentialCompliance = opt.tangentialCompliance;
+  settings.loadLengthFactor = opt.loadLengthFactor;
   settings.splitAlmostSolved = opt.splitAlmostSolved;
   settings.releaseJams = opt.releaseJams;
   settings.solver.ordering = opt.ordering;

@@ -67,7 +67,7 @@ int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& a
   touching.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
   touching.search = s.contacts.pairSearch;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
-  const double L = as.meanRadius;  // the criterion's unit
+  const double L = as.lengthScale;  // the settings' unit: the program's length (mean radii unless the step is short)
   if (mayMeetOutsideProgram(swept.discReach, s.contacts.minGap * L)) {
     checker_.find(scene, swept, s.contacts.triangulation, candidates_);
     appendSweptOverlaps(candidates_, scene.discs, swept.discReach, overlaps_);

@@ -57,7 +57,7 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
   touching.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
   touching.search = s.contacts.pairSearch;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
-  const double L = as.meanRadius;  // the criterion's unit
+  const double L = as.lengthScale;  // the settings' unit: the program's length (mean radii unless the step is short)
   if (mayMeetOutsideProgram(swept.sphereReach, s.contacts.minGap * L)) {
     checker_.find(scene, swept, s.contacts.triangulation, candidates_);
     appendSweptOverlaps(candidates_, scene.spheres, swept.sphereReach, overlaps_);

@@ -20,10 +20,10 @@
 namespace gcd {
 
 struct KktReport {
-  double equilibrium = 0.0;   ///< max |H dx - fbar + contact forces| over free DOFs / force scale
-  double penetration = 0.0;   ///< max (closing + mu |slip| - g0) / mean radius, > 0 only if violated
+  double equilibrium = 0.0;   ///< max |H dx - fbar + contact forces| over free DOFs / force scale (torques: F R)
+  double penetration = 0.0;   ///< max (closing + mu |slip| - g0) / L (the program's length unit), > 0 only if violated
   double cone = 0.0;          ///< max (|q| - mu p, -p) / force scale
-  double complementarity = 0.0;  ///< max p (g0 - closing - mu |slip|) / (force scale * mean radius)
+  double complementarity = 0.0;  ///< max p (g0 - closing - mu |slip|) / (force scale * L)
   std::string worst;          ///< where the equilibrium residual is largest
 };
 
@@ -83,7 +83,7 @@ inline KktReport checkKkt(const Scene& scene, const StepSettings& s, const StepR
     const DofTerms t = dofTerms(scene, s, r, i);
     for (int k = 0; k < 3; ++k) residual[i][k] += t.h[k] * t.dx[k] - t.fbar[k];
   }
-  const double L = r.lengthScale, F = r.forceScale;
+  const double L = r.lengthScale, F = r.forceScale, R = meanRadius(scene);
   for (const ContactResult& c : r.contacts) {
     const double viol = c.closing + c.mu * std::abs(c.slip) - c.gap;
     rep.penetration = std::max(rep.penetration, viol / L);
@@ -111,7 +111,7 @@ inline KktReport checkKkt(const Scene& scene, const StepSettings& s, const StepR
     for (int k = 0; k < 3; ++k) {
       const bool blocked = (d.blocked & (1 << k)) != 0 || (k == 2 && (rotLocked || s.model == ContactModel::Frictionless));
       if (blocked) continue;
-      const double scale = k < 2 ? F : F * L;
+      const double scale = k < 2 ? F : F * R;  // torques in F R, the program's unit of moments
       const double e = std::abs(residual[i][k]) / scale;
       if (e > rep.equilibrium) {
         rep.equilibrium = e;

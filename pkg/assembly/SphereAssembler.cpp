@@ -84,11 +84,24 @@ SphereJacobian sphereJacobian(const SphereScene& scene, const SphereContact& c, 
   return J;
 }
 
+StepUnits sphereStepUnits(const SphereScene& scene, const StepSettings& s) {
+  // A platen's force spreads over about n^(2/3) contacts.
+  const int ns = static_cast<int>(scene.spheres.size());
+  double platenForce = 0.0;
+  for (const Plane& w : scene.walls)
+    if (w.forceControlled)
+      platenForce = std::max(platenForce, std::abs(w.force) / std::cbrt(std::max(ns, 1)) / std::cbrt(std::max(ns, 1)));
+  return stepUnitsOf(
+      scene.spheres, [&](const Sphere& sp) { return (sp.force + sp.mass * s.gravity).norm(); }, platenForce,
+      s.mode == StepMode::Dynamic, s.theta, s.dt, s.loadLengthFactor);
+}
+
 SphereReach sphereStepReach(const SphereScene& scene, const StepSettings& s) {
   SphereReach reach;
   reach.reachFactor = s.contacts.reachFactor;
   reach.absoluteReach = s.contacts.absoluteReach;
-  reach.minGap = s.contacts.minGap;
+  const StepUnits units = sphereStepUnits(scene, s);
+  reach.minGap = s.contacts.minGap * (units.length / units.meanRadius);  // the search multiplies by R
   reach.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
   reach.search = s.contacts.pairSearch;
   reach.allEdges = s.contacts.edges == EdgePolicy::Always ||
@@ -134,23 +147,9 @@ void assembleSphereStep(const SphereScene& scene, const StepSettings& s, const s
 
   // Scales, as in 2D: the length unit L (the mean radius R, or the loads' motion over a short step),
   // rotations in L / R radians, forces in F, rolling moments in F R.
-  const double R = meanRadius(scene);
-  double meanMass = 0.0, meanForce = 0.0;
-  const int counted = scaleGrains(scene.spheres, [&](const Sphere& sp) {  // the spheres that move
-    meanMass += sp.mass;
-    meanForce += (sp.force + sp.mass * s.gravity).norm();
-  });
-  if (counted > 0) {
-    meanMass /= counted;
-    meanForce /= counted;
-  }
-  // A platen's force spreads over about n^(2/3) contacts.
-  double platenForce = 0.0;
-  for (const Plane& w : scene.walls)
-    if (w.forceControlled)
-      platenForce = std::max(platenForce, std::abs(w.force) / std::cbrt(std::max(ns, 1)) / std::cbrt(std::max(ns, 1)));
-  meanForce = std::max(meanForce, platenForce);
-  const double L = dynamic ? programLengthUnit(R, meanMass, meanForce, s.theta, s.dt, s.loadLengthFactor) : R;
+  const StepUnits units = sphereStepUnits(scene, s);
+  const double R = units.meanRadius, L = units.length, meanForce = units.meanForce;
+  const int counted = units.counted;
   const double rotationUnit = L / R;  // 1 unless the step is short
   double meanMbarL = 0.0;
   scaleGrains(scene.spheres, [&](const Sphere& sp) { meanMbarL += sp.mass * hFactor * L; });

@@ -28,6 +28,7 @@
 #pragma once
 
 #include "StepSettings.hpp"
+#include "contact/GrainGeometry.hpp"
 #include "contact/SphereContacts.hpp"
 #include "scene/SphereScene.hpp"
 #include "solver/ConicProblem.hpp"
@@ -116,7 +117,11 @@ Vec3 planeDisplacement(const SphereScene& scene, const SphereAssembly& assembly,
 std::array<double, 12> sphereContactDisplacements(const SphereContact& c, const SphereAssembly& assembly,
                                                   const Eigen::VectorXd& y);
 
-/// Free-flight displacement of every sphere and wall over the step (the reach of SphereContacts.hpp).
+/// The units of a 3D step's program, as stepUnits in 2D (a platen's force spread over n^(2/3) contacts).
+StepUnits sphereStepUnits(const SphereScene& scene, const StepSettings& settings);
+
+/// Free-flight displacement of every sphere and wall over the step (the reach of SphereContacts.hpp), minGap
+/// in units of the program's length.
 SphereReach sphereStepReach(const SphereScene& scene, const StepSettings& settings);
 
 }  // namespace gcd

@@ -57,11 +57,23 @@ ContactJacobian contactJacobian(const Scene& scene, const PotentialContact& c, c
   return J;
 }
 
+StepUnits stepUnits(const Scene& scene, const StepSettings& s) {
+  // A platen's force spreads over about sqrt(n) contacts.
+  const int nd = static_cast<int>(scene.discs.size());
+  double platenForce = 0.0;
+  for (const Wall& w : scene.walls)
+    if (w.forceControlled) platenForce = std::max(platenForce, std::abs(w.force) / std::sqrt(std::max(nd, 1)));
+  return stepUnitsOf(
+      scene.discs, [&](const Disc& d) { return (d.force + d.mass * s.gravity.head<2>()).norm(); }, platenForce,
+      s.mode == StepMode::Dynamic, s.theta, s.dt, s.loadLengthFactor);
+}
+
 ReachInput stepReach(const Scene& scene, const StepSettings& s) {
   ReachInput reach;
   reach.reachFactor = s.contacts.reachFactor;
   reach.absoluteReach = s.contacts.absoluteReach;
-  reach.minGap = s.contacts.minGap;
+  const StepUnits units = stepUnits(scene, s);
+  reach.minGap = s.contacts.minGap * (units.length / units.meanRadius);  // the search multiplies by R
   reach.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
   reach.search = s.contacts.pairSearch;
   reach.allEdges = s.contacts.edges == EdgePolicy::Always ||
@@ -98,22 +110,9 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
 
   // Scales: the length unit L (the mean radius R, or the loads' motion over a short step), rotations in
   // L / R radians, forces in F.
-  const double R = meanRadius(scene);
-  double meanMass = 0.0, meanForce = 0.0;
-  const int counted = scaleGrains(scene.discs, [&](const Disc& d) {  // the discs that move
-    meanMass += d.mass;
-    meanForce += (d.force + d.mass * s.gravity.head<2>()).norm();
-  });
-  if (counted > 0) {
-    meanMass /= counted;
-    meanForce /= counted;
-  }
-  // A platen's force spreads over about sqrt(n) contacts.
-  double platenForce = 0.0;
-  for (const Wall& w : scene.walls)
-    if (w.forceControlled) platenForce = std::max(platenForce, std::abs(w.force) / std::sqrt(std::max(nd, 1)));
-  meanForce = std::max(meanForce, platenForce);
-  const double L = dynamic ? programLengthUnit(R, meanMass, meanForce, s.theta, s.dt, s.loadLengthFactor) : R;
+  const StepUnits units = stepUnits(scene, s);
+  const double R = units.meanRadius, L = units.length, meanForce = units.meanForce;
+  const int counted = units.counted;
   const double rotationUnit = L / R;  // 1 unless the step is short
   double meanMbarL = 0.0;
   scaleGrains(scene.discs, [&](const Disc& d) { meanMbarL += d.mass * hFactor * L; });

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "StepSettings.hpp"
+#include "contact/GrainGeometry.hpp"
 #include "contact/PotentialContacts.hpp"
 #include "scene/Scene.hpp"
 #include "solver/ConicProblem.hpp"
@@ -130,7 +131,11 @@ Vec2 wallDisplacement(const Scene& scene, const StepAssembly& assembly, int w, c
 std::array<double, 6> contactDisplacements(const PotentialContact& c, const StepAssembly& assembly,
                                            const Eigen::VectorXd& y);
 
-/// Free-flight displacement of every disc and wall over the step (the reach of PotentialContacts.hpp).
+/// The units of a step's program (StepUnits, contact/GrainGeometry.hpp).
+StepUnits stepUnits(const Scene& scene, const StepSettings& settings);
+
+/// Free-flight displacement of every disc and wall over the step (the reach of PotentialContacts.hpp), minGap
+/// in units of the program's length (stepUnits: mean radii unless the step is short).
 ReachInput stepReach(const Scene& scene, const StepSettings& settings);
 
 }  // namespace gcd

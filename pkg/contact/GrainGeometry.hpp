@@ -4,6 +4,7 @@
 
 #include "InputError.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -46,6 +47,36 @@ inline double programLengthUnit(double rMean, double meanMass, double meanForce,
   if (!(factor > 0) || !(dt > 0) || !(meanForce > 0) || !(meanMass > 0)) return rMean;
   const double loadStep = factor * theta * dt * dt * meanForce / meanMass;
   return std::isfinite(loadStep) && loadStep < rMean ? loadStep : rMean;
+}
+
+/// The units of a step's program (docs/formulation.md, "Scaling"), from the grains that move (scaleGrains):
+/// stepUnits (2D), sphereStepUnits (3D).
+struct StepUnits {
+  double meanRadius = 1.0;  ///< R
+  double length = 1.0;      ///< L: R, or in a short dynamic step the loads' motion (programLengthUnit)
+  double meanForce = 0.0;   ///< the mean external force of a grain, or a platen's per contact if larger
+  int counted = 0;          ///< the grains the means are over
+};
+
+/// StepUnits of `grains` whose external force is load(grain) [N] (weight included), a platen's force per
+/// contact `platenForce`, StepSettings' mode, theta, dt and loadLengthFactor.
+template <class Grain, class Load>
+StepUnits stepUnitsOf(const std::vector<Grain>& grains, Load&& load, double platenForce, bool dynamic, double theta,
+                      double dt, double factor) {
+  StepUnits u;
+  u.meanRadius = meanRadiusOf(grains);
+  double meanMass = 0.0, meanForce = 0.0;
+  u.counted = scaleGrains(grains, [&](const Grain& g) {  // the grains that move
+    meanMass += g.mass;
+    meanForce += load(g);
+  });
+  if (u.counted > 0) {
+    meanMass /= u.counted;
+    meanForce /= u.counted;
+  }
+  u.meanForce = std::max(meanForce, platenForce);
+  u.length = dynamic ? programLengthUnit(u.meanRadius, meanMass, u.meanForce, theta, dt, factor) : u.meanRadius;
+  return u;
 }
 
 /// The gap criterion of a pair whose members move by ui and uj over the step (PotentialContacts.hpp):

@@ -58,7 +58,8 @@ struct ContactSettings {
   double reachFactor = 2.0;
   /// Factor on the sum of the two free-flight displacements. Range >= 0.
   double absoluteReach = 0.5;
-  /// Gap always kept, in mean radii. Range >= 0.
+  /// Gap always kept, in units of the step's program length (mean radii; in a short dynamic step the loads'
+  /// motion times StepSettings::loadLengthFactor, stepReach). Range >= 0.
   double minGap = 0.1;
   TriangulationKind triangulation = TriangulationKind::Regular;
   EdgePolicy edges = EdgePolicy::Auto;
@@ -69,7 +70,8 @@ struct ContactSettings {
   /// of the new centres, and every disc against every wall), and the initial one for pairs that overlapped on
   /// the way (grains move along straight lines over a step: a pair whose gap is within its relative
   /// displacement and whose centres came closer than the sum of the radii before the end, e.g. a fast grain
-  /// passing through another); a pair overlapping by more than verifyOverlap mean radii that is not a
+  /// passing through another); a pair overlapping by more than verifyOverlap (in the program's length unit,
+  /// as minGap) that is not a
   /// potential contact is added and the step solved again, at most verifyRounds times (0: no re-solve; the
   /// largest overlap is still reported). The criterion above is a heuristic; this makes a missed pair cost
   /// one more solve instead of a penetration. Ranges >= 0.
@@ -99,7 +101,7 @@ struct ReachInput {
   std::vector<Vec2> wallReach;  ///< (walls)
   double reachFactor = 2.0;
   double absoluteReach = 0.5;
-  double minGap = 0.1;          ///< in mean radii
+  double minGap = 0.1;          ///< in mean radii (stepReach passes the program's unit in them)
   bool allEdges = false;        ///< add every triangulation edge whatever its gap
   int maxPairsPerGrain = 100;   ///< ContactSettings::maxPairsPerGrain
   PairSearch search = PairSearch::Auto;  ///< ContactSettings::pairSearch

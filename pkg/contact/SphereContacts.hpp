@@ -33,7 +33,7 @@ struct SphereReach {
   std::vector<Vec3> wallReach;    ///< (walls)
   double reachFactor = 2.0;
   double absoluteReach = 0.5;
-  double minGap = 0.1;            ///< in mean radii
+  double minGap = 0.1;            ///< in mean radii (sphereStepReach passes the program's unit in them)
   bool allEdges = false;          ///< add every triangulation edge whatever its gap
   int maxPairsPerGrain = 100;     ///< ContactSettings::maxPairsPerGrain
   PairSearch search = PairSearch::Auto;  ///< ContactSettings::pairSearch

@@ -10,6 +10,7 @@ SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
                   ("stall_iterations", "stallIterations", int),
                   ("max_iterations", "maxIterations", int),
                   ("tangential_compliance", "tangentialCompliance", float),
+                  ("load_length_factor", "loadLengthFactor", float),
                   ("rolling_resistance", "rollingResistance", float),
                   ("split_almost_solved", "splitAlmostSolved", int),
                   ("halves_after_split", "halvesAfterSplit", int),
@@ -21,7 +22,8 @@ SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
 
 
 def addSolverArguments(parser):
-    """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance, --rolling-resistance,
+    """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance, --load-length-factor,
+    --rolling-resistance,
     --split-almost-solved, --halves-after-split, --release-jams, --centrality-correctors, --reach-factor, --absolute-reach, --export-problem (default:
     the engine's; --tangential-compliance 0 is the rigid rule; --rolling-resistance ETA replaces the materials'
     rolling resistance; --split-almost-solved 0 accepts almost solved steps as they are; --release-jams 0 keeps every spring as set; --export-problem DIR

@@ -47,6 +47,46 @@ TEST_P(HeadOnCollision, ConservesMomentumWithRestitutionFromTheta) {
 
 INSTANTIATE_TEST_SUITE_P(Theta, HeadOnCollision, ::testing::Values(0.5, 2.0 / 3.0, 1.0));
 
+// A short step (dt = 1e-4 s: the program's length unit is the loads' motion, 1e-5 m, and the kept gap a tenth
+// of it) in which a disc strikes a row of two resting on a frictionless floor: the second pair, 2e-4 m apart,
+// is outside the program at first and closes during the step. At theta = 1 (rigid, perfectly inelastic) the
+// step minimises the kinetic energy of the deviation from free flight: discs 1 and 2 move a = (v0 dt + gap)/3
+// together, disc 3 a - gap, so their speeds are 4, 4 and 2 m/s for v0 = 10 m/s; momentum is conserved, no
+// pair overlaps (the a posteriori check adds the pair and solves again).
+TEST(ShortStep, ImpactClosesAGapOutsideTheProgram) {
+  const double r = 0.5, v0 = 10.0, dt = 1e-4, gap = 2e-4;
+  Scene scene;
+  scene.discs.push_back(makeDisc(1, Vec2(0.0, r), r, 1.0, 0.0));
+  scene.discs.push_back(makeDisc(2, Vec2(2 * r, r), r, 1.0, 0.0));  // touching disc 1
+  scene.discs.push_back(makeDisc(3, Vec2(4 * r + gap, r), r, 1.0, 0.0));
+  scene.walls.push_back(makeWall(4, Vec2(0, 0), Vec2(0, 1), 0.0));
+  scene.discs[0].vel = Vec2(v0, 0.0);
+  StepSettings s;
+  s.dt = dt;
+  s.gravity = Vec3(0, -9.81, 0.0);
+  s.model = ContactModel::Frictionless;
+  ContactDynamics dyn(s);
+  const StepResult r0 = dyn.step(scene);
+  ASSERT_TRUE(r0.solved()) << toString(r0.solve.status);
+  EXPECT_LT(r0.lengthScale, 1e-4 * r) << "the loads' unit, not the radius";
+  const double a = (v0 * dt + gap) / 3.0;
+  EXPECT_NEAR(r0.discs[0].vel.x(), a / dt, 1e-6 * v0);
+  EXPECT_NEAR(r0.discs[1].vel.x(), a / dt, 1e-6 * v0);
+  EXPECT_NEAR(r0.discs[2].vel.x(), (a - gap) / dt, 1e-6 * v0);
+  const double m = scene.discs[0].mass;
+  EXPECT_NEAR(m * (r0.discs[0].vel.x() + r0.discs[1].vel.x() + r0.discs[2].vel.x()), m * v0, 1e-9 * m * v0);
+  EXPECT_GT(r0.discs[1].pos.x() - r0.discs[0].pos.x(), 2 * r - 1e-9);
+  EXPECT_GT(r0.discs[2].pos.x() - r0.discs[1].pos.x(), 2 * r - 1e-9);
+  // The floor's forces under an impact 6,000 times the weights are resolved against the impact's forces (the
+  // complementarity is a force-weighted mean): the discs leave the floor at 1.8e-5 of the impact speed. With
+  // gaps in mean radii (loadLengthFactor = 0) the speeds were off by 7e-5 of v0 and the discs left the floor at
+  // 5e-3 of it, the floor pushing with 55 times their weights.
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(r0.discs[i].vel.y(), 0.0, 1e-4 * v0) << "disc " << i;
+    EXPECT_NEAR(r0.discs[i].pos.y(), r, 1e-4 * v0 * dt) << "disc " << i;
+  }
+}
+
 TEST(DiscOnFloor, CarriesItsWeightWithoutSlipOrPenetration) {
   Scene scene;
   scene.discs.push_back(makeDisc(0, Vec2(0.3, 0.5), 0.5, 2.0, std::atan(0.4)));
