@@ -149,6 +149,47 @@ TEST_P(ZeroDilationIncline, RestsBelowAndSlidesAboveTheFrictionAngle) {
   }
 }
 
+// The same block with a soft-DEM step (dt = 1e-5 s: m r / dt^2 is 2.5e8 times its weight) at the default
+// tolerance and length unit (the rigid rule, as above), well below and well above the friction angle: the
+// contact carries m g cos(beta) to about tolerance x loadLengthFactor = 1e-4 of the weight (measured up to
+// 3.5e-4 when it slides, asserted 1e-3) and the block does not leave the floor. Its tangential force is pinned by its slip, which
+// complementarity bounds by about tolerance p / (mu p - |q|) length units: a sticking block's q is resolved to
+// about 1e-3 of the weight times mu cos(beta) / (mu cos(beta) - sin(beta)) (3 at 15 degrees; measured 1.6e-4),
+// and a sliding one's, at slip v dt, to about tolerance kappa g / v dt of p (docs/formulation.md, "Scaling";
+// near the friction angle, at 21 and 23 degrees, 1-2 % of the weight over the first steps). With gaps in mean
+// radii (loadLengthFactor = 0) the normal force came out hundreds of weights off.
+class ZeroDilationInclineShortStep : public ::testing::TestWithParam<InclineCase> {};
+
+TEST_P(ZeroDilationInclineShortStep, CarriesTheWeightAtTheDefaultTolerance) {
+  const double mu = TiltedBlock::mu, g = TiltedBlock::g, beta = GetParam().betaDegrees * kPi / 180.0;
+  TiltedBlock block(beta);
+  Scene& scene = block.scene;
+  StepSettings& s = block.settings;
+  s.dilation = 0.0;
+  s.dt = 1e-5;
+  s.solver.tolerance = StepSettings{}.solver.tolerance;
+  ContactDynamics dyn(s);
+  const bool slides = GetParam().slides;
+  const double a = slides ? g * (std::sin(beta) - mu * std::cos(beta)) : 0.0;
+  const double weight = scene.discs[0].mass * g;
+  const double q = slides ? 0.0 : 1e-3 * mu * std::cos(beta) / (mu * std::cos(beta) - std::sin(beta));
+  const double resolution = slides ? 1e-3 : q;  // of the weight
+  for (int step = 1; step <= 20; ++step) {
+    const StepResult r = dyn.step(scene);
+    ASSERT_EQ(r.solve.status, SolverStatus::Solved) << "step " << step;
+    const double t = step * s.dt;
+    const ContactResult& c = r.contacts[0];
+    EXPECT_NEAR(c.p, weight * std::cos(beta), 1e-3 * weight) << "step " << step;
+    EXPECT_NEAR(std::abs(c.q), slides ? mu * c.p : weight * std::sin(beta), resolution * weight) << "step " << step;
+    EXPECT_NEAR(r.discs[0].vel.x(), a * t, resolution * g * t) << "step " << step;
+    EXPECT_NEAR(r.discs[0].vel.y(), 0.0, 1e-3 * g * s.dt) << "no lift-off";
+    ContactDynamics::apply(r, scene);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Slope, ZeroDilationInclineShortStep,
+                         ::testing::Values(InclineCase{15.0, false}, InclineCase{40.0, true}));
+
 INSTANTIATE_TEST_SUITE_P(Slope, ZeroDilationIncline,
                          ::testing::Values(InclineCase{15.0, false}, InclineCase{21.0, false},
                                            InclineCase{23.0, true}, InclineCase{40.0, true}));
