@@ -75,7 +75,7 @@ int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& a
   double maxOverlap = 0.0;
   const int added = appendMissedContacts(contacts_, overlaps_, scene.discs, scene.walls, s.contacts.verifyOverlap * L,
                                          add, keys_, maxOverlap);
-  result.maxOverlap = maxOverlap / L;
+  result.maxOverlap = maxOverlap / as.meanRadius;  // reported in mean radii
   return added;
 }
 

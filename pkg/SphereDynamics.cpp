@@ -65,7 +65,7 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
   double maxOverlap = 0.0;
   const int added = appendMissedContacts(contacts_, overlaps_, scene.spheres, scene.walls, s.contacts.verifyOverlap * L,
                                          add, keys_, maxOverlap);
-  result.maxOverlap = maxOverlap / L;
+  result.maxOverlap = maxOverlap / as.meanRadius;  // reported in mean radii
   return added;
 }
 
