@@ -8,6 +8,7 @@
 #include <cholmod.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace gcd::cholmod_settings {
@@ -66,44 +67,18 @@ inline void chooseOrdering(cholmod_common& c, Ordering ordering, int n) {
 /// nodes and a ninth of the edges: CHOLMOD's analysis of a 100,000-disc step (AMD and METIS both, their column
 /// counts) took 0.65 s against 1.17 s, a 64,000-disc one 0.38 against 0.65 s, with 1.1-1.5 % more fill
 /// (another METIS bisection; the same iterations). The work vectors are kept from one analysis to the next
-/// (fresh memory costs a page fault per 4 kB page, assignKeepingStorage in Multifrontal.cpp).
+/// (fresh memory costs a page fault per 4 kB page, assignKeepingStorage in Multifrontal.cpp). The multifrontal
+/// factorisations take the supernodal analysis of the supervariables' graph itself (analyseCompressed) and
+/// expand it, instead of analysing the columns again with the ordering: 1,500 discs 4.2 -> 3.0 ms of a 22 ms
+/// step, 100,000 discs 1.03 -> 0.90 s (fill +0.2-0.6 %: the relaxed amalgamation counted in supervariables).
 class SupervariableOrdering {
  public:
   /// The ordering of `a` (one triangle of a symmetric pattern) in `perm`; false, `perm` untouched, when no two
   /// columns merge (the ordering is then CHOLMOD's of `a` itself).
   bool order(const cholmod_sparse& a, cholmod_common& c, Ordering ordering, std::vector<int>& perm) {
     const int n = static_cast<int>(a.nrow);
-    if (n < 2) return false;
-    symmetrise(a);
-    node_.resize(n);
-    first_.clear();
-    mark_.assign(n, -1);
-    for (int j = 0; j < n; ++j) {
-      bool same = j > 0 && p_[j + 1] - p_[j] == p_[j] - p_[j - 1];
-      if (same) {
-        for (int e = p_[j - 1]; e < p_[j]; ++e) mark_[i_[e]] = j;
-        for (int e = p_[j]; e < p_[j + 1] && same; ++e) same = mark_[i_[e]] == j;
-      }
-      if (!same) first_.push_back(j);
-      node_[j] = static_cast<int>(first_.size()) - 1;
-    }
-    const int nodes = static_cast<int>(first_.size());
-    if (nodes == n) return false;
-    // The supervariables' graph, its upper triangle: the nodes of each one's first column.
-    colPtr_.assign(static_cast<size_t>(nodes) + 1, 0);
-    rowIdx_.clear();
-    mark_.assign(n, -1);
-    for (int g = 0; g < nodes; ++g) {
-      for (int e = p_[first_[g]]; e < p_[first_[g] + 1]; ++e) {
-        const int h = node_[i_[e]];
-        if (h <= g && mark_[h] != g) {
-          mark_[h] = g;
-          rowIdx_.push_back(h);
-        }
-      }
-      std::sort(rowIdx_.begin() + colPtr_[g], rowIdx_.end());
-      colPtr_[g + 1] = static_cast<int>(rowIdx_.size());
-    }
+    const int nodes = compress(a);
+    if (nodes < 0) return false;
     cholmod_sparse b = patternView(nodes, colPtr_.data(), rowIdx_.data(), rowIdx_.size(), 1);
     chooseOrdering(c, ordering, n);  // the rule of the unknowns' count, not the nodes'
     const int supernodal = c.supernodal;
@@ -121,7 +96,71 @@ class SupervariableOrdering {
     return true;
   }
 
+  /// CHOLMOD's supernodal analysis (as `c` is set: amalgamation, ordering by chooseOrdering for a.nrow
+  /// unknowns) of the supervariables' graph itself, nrelax taken in supervariables (the columns' thresholds
+  /// over the mean supervariable's width): its supernodes, rows and ordering are in supervariables, `first`
+  /// holds each one's first column and a.nrow at the end. The factor of the whole pattern has the same
+  /// structure with every supervariable expanded to its columns (they are indistinguishable). nullptr when
+  /// no two columns merge.
+  cholmod_factor* analyseCompressed(const cholmod_sparse& a, cholmod_common& c, Ordering ordering,
+                                    std::vector<int>& first) {
+    const int n = static_cast<int>(a.nrow);
+    const int nodes = compress(a);
+    if (nodes < 0) return nullptr;
+    cholmod_sparse b = patternView(nodes, colPtr_.data(), rowIdx_.data(), rowIdx_.size(), 1);
+    chooseOrdering(c, ordering, n);
+    size_t nrelax[3];
+    const double width = static_cast<double>(n) / nodes;
+    for (int k = 0; k < 3; ++k) {
+      nrelax[k] = c.nrelax[k];
+      c.nrelax[k] = std::max<size_t>(1, static_cast<size_t>(std::lround(static_cast<double>(nrelax[k]) / width)));
+    }
+    cholmod_factor* f = cholmod_analyze(&b, &c);
+    for (int k = 0; k < 3; ++k) c.nrelax[k] = nrelax[k];
+    first.assign(first_.begin(), first_.end());
+    first.push_back(n);
+    return f;
+  }
+
  private:
+  // The supervariables of a (SupervariableOrdering) and the upper triangle of their graph in colPtr_,
+  // rowIdx_; their number, or -1 when no two columns merge.
+  int compress(const cholmod_sparse& a) {
+    const int n = static_cast<int>(a.nrow);
+    if (n < 2) return -1;
+    symmetrise(a);
+    node_.resize(n);
+    first_.clear();
+    mark_.assign(n, -1);
+    for (int j = 0; j < n; ++j) {
+      bool same = j > 0 && p_[j + 1] - p_[j] == p_[j] - p_[j - 1];
+      if (same) {
+        for (int e = p_[j - 1]; e < p_[j]; ++e) mark_[i_[e]] = j;
+        for (int e = p_[j]; e < p_[j + 1] && same; ++e) same = mark_[i_[e]] == j;
+      }
+      if (!same) first_.push_back(j);
+      node_[j] = static_cast<int>(first_.size()) - 1;
+    }
+    const int nodes = static_cast<int>(first_.size());
+    if (nodes == n) return -1;
+    // The supervariables' graph, its upper triangle: the nodes of each one's first column.
+    colPtr_.assign(static_cast<size_t>(nodes) + 1, 0);
+    rowIdx_.clear();
+    mark_.assign(n, -1);
+    for (int g = 0; g < nodes; ++g) {
+      for (int e = p_[first_[g]]; e < p_[first_[g] + 1]; ++e) {
+        const int h = node_[i_[e]];
+        if (h <= g && mark_[h] != g) {
+          mark_[h] = g;
+          rowIdx_.push_back(h);
+        }
+      }
+      std::sort(rowIdx_.begin() + colPtr_[g], rowIdx_.end());
+      colPtr_[g + 1] = static_cast<int>(rowIdx_.size());
+    }
+    return nodes;
+  }
+
   // Both triangles of a's pattern (packed, compressed columns, int indices) and the diagonal, in p_, i_.
   void symmetrise(const cholmod_sparse& a) {
     const int n = static_cast<int>(a.nrow);
@@ -172,15 +211,8 @@ class OrderingMemory {
   cholmod_factor* analyse(cholmod_sparse& a, cholmod_common& c, Ordering ordering, bool reuse) {
     const double entries = static_cast<double>(cholmod_nnz(&a, &c));
     if (reuse && perm_.size() == a.nrow && a.nrow > 0) {
-      c.nmethods = 1;
-      c.method[0].ordering = CHOLMOD_GIVEN;
-      cholmod_factor* f = cholmod_analyze_p(&a, perm_.data(), nullptr, 0, &c);
-      if (f != nullptr && c.lnz <= kKeptOrderingFill * fillPerEntry_ * entries) {
-        keep(f);
-        lastKept_ = true;
-        return f;
-      }
-      cholmod_free_factor(&f, &c);
+      cholmod_factor* f = analyseKept(a, c);
+      if (f != nullptr) return f;
     }
     lastKept_ = false;
     cholmod_factor* f = nullptr;
@@ -197,10 +229,53 @@ class OrderingMemory {
     fillPerEntry_ = c.lnz / std::max(entries, 1.0);
     return f;
   }
+  /// As analyse(), for a caller that expands a supervariables' factor itself (Multifrontal.cpp): a kept
+  /// ordering (reuse) is analysed on the columns as there (`compressed` false); a fresh one is the supernodal
+  /// analysis of the supervariables' graph (SupervariableOrdering::analyseCompressed, `first` set, `compressed`
+  /// true), its ordering expanded to the columns and its fill counted on them for the next kept ordering's
+  /// check. A pattern whose columns do not merge is analysed as by analyse().
+  cholmod_factor* analyseMerged(cholmod_sparse& a, cholmod_common& c, Ordering ordering, bool reuse,
+                                std::vector<int>& first, bool& compressed) {
+    compressed = false;
+    if (reuse && perm_.size() == a.nrow && a.nrow > 0) {
+      cholmod_factor* f = analyseKept(a, c);
+      if (f != nullptr) return f;
+    }
+    lastKept_ = false;
+    cholmod_factor* f = supervariables_.analyseCompressed(a, c, ordering, first);
+    if (f == nullptr) return analyse(a, c, ordering, false);
+    compressed = true;
+    const auto* order = static_cast<const int*>(f->Perm);
+    const auto* count = static_cast<const int*>(f->ColCount);
+    perm_.clear();
+    double lnz = 0.0;  // a node column of count k (itself included) and width w: w (k - 1) w + w (w + 1) / 2
+    for (size_t k = 0; k < f->n; ++k) {
+      const int g = order[k], w = first[g + 1] - first[g];
+      for (int j = first[g]; j < first[g + 1]; ++j) perm_.push_back(j);
+      lnz += static_cast<double>(w) * (count[k] - 1) * w + 0.5 * w * (w + 1.0);
+    }
+    fillPerEntry_ = lnz / std::max(static_cast<double>(cholmod_nnz(&a, &c)), 1.0);
+    return f;
+  }
   /// The last analysis took the kept ordering.
   bool lastKept() const { return lastKept_; }
 
  private:
+  // The analysis of `a` on the kept ordering, or nullptr when its fill per entry exceeds kKeptOrderingFill
+  // times the fresh ordering's it came from.
+  cholmod_factor* analyseKept(cholmod_sparse& a, cholmod_common& c) {
+    const double entries = static_cast<double>(cholmod_nnz(&a, &c));
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    cholmod_factor* f = cholmod_analyze_p(&a, perm_.data(), nullptr, 0, &c);
+    if (f != nullptr && c.lnz <= kKeptOrderingFill * fillPerEntry_ * entries) {
+      keep(f);
+      lastKept_ = true;
+      return f;
+    }
+    cholmod_free_factor(&f, &c);
+    return nullptr;
+  }
   void keep(const cholmod_factor* f) {
     const auto* perm = static_cast<const int*>(f->Perm);
     perm_.assign(perm, perm + f->n);

@@ -247,17 +247,45 @@ class Multifrontal final : public LinearSolver {
     cholmod_sparse a = cholmod_settings::patternView(n_, colPtr.data(), rowIdx.data(), rowIdx.size(), 1);
     common_.supernodal = CHOLMOD_SUPERNODAL;
     cholmod_settings::amalgamate(common_);  // CholmodSolver's
-    cholmod_factor* f = orderings_.analyse(a, common_, ordering_, reuseOrdering_);
+    // The supervariables' graph analysed and expanded (a third of the nodes, a ninth of the entries in 2D),
+    // unless an ordering is kept from the last pattern (reuseOrdering) or no columns merge: then the columns
+    // themselves.
+    std::vector<int>& first = firstColumn_;
+    bool compressed = false;
+    cholmod_factor* f = orderings_.analyseMerged(a, common_, ordering_, reuseOrdering_, first, compressed);
     if (f == nullptr || !f->is_super) throw std::runtime_error("CHOLMOD supernodal analysis failed");
     const int ns = static_cast<int>(f->nsuper);
     const auto* perm = static_cast<const int*>(f->Perm);
     const auto* super = static_cast<const int*>(f->super);
     const auto* pi = static_cast<const int*>(f->pi);
     const auto* s = static_cast<const int*>(f->s);
-    perm_.assign(perm, perm + n_);
-    super_.assign(super, super + ns + 1);
-    pi_.assign(pi, pi + ns + 1);
-    s_.assign(s, s + pi[ns]);
+    if (compressed) {
+      const int nodes = static_cast<int>(f->n);
+      std::vector<int>& start = nodeStart_;  // the first column of the k-th supervariable in the new order
+      start.assign(static_cast<size_t>(nodes) + 1, 0);
+      perm_.clear();
+      for (int k = 0; k < nodes; ++k) {
+        const int g = perm[k];
+        for (int j = first[g]; j < first[g + 1]; ++j) perm_.push_back(j);
+        start[k + 1] = static_cast<int>(perm_.size());
+      }
+      super_.resize(static_cast<size_t>(ns) + 1);
+      pi_.resize(static_cast<size_t>(ns) + 1);
+      s_.clear();
+      pi_[0] = 0;
+      for (int J = 0; J < ns; ++J) {
+        super_[J] = start[super[J]];
+        for (int e = pi[J]; e < pi[J + 1]; ++e)
+          for (int c = start[s[e]]; c < start[s[e] + 1]; ++c) s_.push_back(c);
+        pi_[J + 1] = static_cast<int>(s_.size());
+      }
+      super_[ns] = n_;
+    } else {
+      perm_.assign(perm, perm + n_);
+      super_.assign(super, super + ns + 1);
+      pi_.assign(pi, pi + ns + 1);
+      s_.assign(s, s + pi[ns]);
+    }
     cholmod_free_factor(&f, &common_);
 
     // Each supernode's rows: its own columns first, then the rows below, sorted (the extend-add and the
@@ -664,6 +692,7 @@ class Multifrontal final : public LinearSolver {
   cholmod_common common_{};
   const SparsePattern* pattern_ = nullptr;
   int n_ = 0;
+  std::vector<int> firstColumn_, nodeStart_;  // symbolic(): the supervariables' columns
   std::vector<int> perm_;                   // the fill-reducing ordering: row k of P K P' is row perm_[k] of K
   std::vector<int> super_, pi_, s_;         // supernodes: first columns, row-list pointers, row lists
   std::vector<int> colSuper_, parent_;      // supernode of each column, parent of each supernode
