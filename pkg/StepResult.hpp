@@ -95,8 +95,8 @@ struct StepResult {
   double forceScale = 0.0;
   /// How finely the tolerance resolves the contact forces against the grains' own loads: tolerance /
   /// min(1, loadLevel) (ConicProblem::loadLevel), the largest over the step's solves. A gap error of
-  /// tolerance mean radii moves a force by M-bar times it; in a dynamic step with M-bar L above the weights
-  /// (dt short against sqrt(L / g)) that is tolerance L / (theta g dt^2) of a grain's weight.
+  /// tolerance length units L moves a force by M-bar times it, tolerance L / (theta g dt^2) of a grain's
+  /// weight; with L the loads' motion (StepSettings::loadLengthFactor) that is tolerance times the factor.
   double forceResolution = 0.0;
   /// Solved, or AlmostSolved (a usable best iterate above the tolerance, see SolverSettings).
   bool solved() const {

@@ -149,13 +149,8 @@ void assembleSphereStep(const SphereScene& scene, const StepSettings& s, const s
   // rotations in L / R radians, forces in F, rolling moments in F R.
   const StepUnits units = sphereStepUnits(scene, s);
   const double R = units.meanRadius, L = units.length, meanForce = units.meanForce;
-  const int counted = units.counted;
   const double rotationUnit = L / R;  // 1 unless the step is short
-  double meanMbarL = 0.0;
-  scaleGrains(scene.spheres, [&](const Sphere& sp) { meanMbarL += sp.mass * hFactor * L; });
-  if (counted > 0) meanMbarL /= counted;
-  double F = dynamic ? std::max(meanMbarL, meanForce) : meanForce;
-  if (!(F > 0) || !std::isfinite(F)) F = 1.0;
+  const double F = units.force;
   as.lengthScale = L;
   as.meanRadius = R;
   as.forceScale = F;

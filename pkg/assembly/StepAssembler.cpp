@@ -112,13 +112,8 @@ void assembleStep(const Scene& scene, const StepSettings& s, const std::vector<P
   // L / R radians, forces in F.
   const StepUnits units = stepUnits(scene, s);
   const double R = units.meanRadius, L = units.length, meanForce = units.meanForce;
-  const int counted = units.counted;
   const double rotationUnit = L / R;  // 1 unless the step is short
-  double meanMbarL = 0.0;
-  scaleGrains(scene.discs, [&](const Disc& d) { meanMbarL += d.mass * hFactor * L; });
-  if (counted > 0) meanMbarL /= counted;
-  double F = dynamic ? std::max(meanMbarL, meanForce) : meanForce;
-  if (!(F > 0) || !std::isfinite(F)) F = 1.0;
+  const double F = units.force;
   as.lengthScale = L;
   as.meanRadius = R;
   as.forceScale = F;

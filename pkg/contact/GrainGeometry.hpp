@@ -55,11 +55,12 @@ struct StepUnits {
   double meanRadius = 1.0;  ///< R
   double length = 1.0;      ///< L: R, or in a short dynamic step the loads' motion (programLengthUnit)
   double meanForce = 0.0;   ///< the mean external force of a grain, or a platen's per contact if larger
+  double force = 1.0;       ///< F: the larger of the mean M-bar L and meanForce (static: meanForce; 1 if 0)
   int counted = 0;          ///< the grains the means are over
 };
 
 /// StepUnits of `grains` whose external force is load(grain) [N] (weight included), a platen's force per
-/// contact `platenForce`, StepSettings' mode, theta, dt and loadLengthFactor.
+/// contact `platenForce`, StepSettings' mode, theta, dt and loadLengthFactor; M-bar = M / (theta dt^2).
 template <class Grain, class Load>
 StepUnits stepUnitsOf(const std::vector<Grain>& grains, Load&& load, double platenForce, bool dynamic, double theta,
                       double dt, double factor) {
@@ -76,6 +77,15 @@ StepUnits stepUnitsOf(const std::vector<Grain>& grains, Load&& load, double plat
   }
   u.meanForce = std::max(meanForce, platenForce);
   u.length = dynamic ? programLengthUnit(u.meanRadius, meanMass, u.meanForce, theta, dt, factor) : u.meanRadius;
+  double force = u.meanForce;
+  if (dynamic) {
+    const double hFactor = 1.0 / (theta * dt * dt);
+    double meanMbarL = 0.0;
+    scaleGrains(grains, [&](const Grain& g) { meanMbarL += g.mass * hFactor * u.length; });
+    if (u.counted > 0) meanMbarL /= u.counted;
+    force = std::max(meanMbarL, force);
+  }
+  u.force = force > 0 && std::isfinite(force) ? force : 1.0;
   return u;
 }
 

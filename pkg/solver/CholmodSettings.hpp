@@ -59,6 +59,14 @@ inline void chooseOrdering(cholmod_common& c, Ordering ordering, int n) {
   }
 }
 
+/// The columns' ordering of an ordering of supervariables: order[k] the k-th supervariable, first[g] .. first[g + 1]
+/// the columns of supervariable g (first has one entry more than there are supervariables).
+inline void expandToColumns(const int* order, int nodes, const std::vector<int>& first, std::vector<int>& perm) {
+  perm.clear();
+  for (int k = 0; k < nodes; ++k)
+    for (int j = first[order[k]]; j < first[order[k] + 1]; ++j) perm.push_back(j);
+}
+
 /// The fill-reducing ordering (chooseOrdering for `a.nrow` unknowns) of the graph of a pattern's supervariables,
 /// expanded to its columns. A supervariable is a run of consecutive columns with the same pattern (the diagonal
 /// included): the two or three unknowns of a disc, the six of a sphere, whose rows and columns every contact
@@ -86,12 +94,7 @@ class SupervariableOrdering {
     cholmod_factor* f = cholmod_analyze(&b, &c);
     c.supernodal = supernodal;
     if (f == nullptr) return false;
-    const auto* order = static_cast<const int*>(f->Perm);
-    perm.clear();
-    for (int k = 0; k < nodes; ++k) {
-      const int g = order[k], end = g + 1 < nodes ? first_[g + 1] : n;
-      for (int j = first_[g]; j < end; ++j) perm.push_back(j);
-    }
+    expandToColumns(static_cast<const int*>(f->Perm), nodes, first_, perm);
     cholmod_free_factor(&f, &c);
     return true;
   }
@@ -117,8 +120,7 @@ class SupervariableOrdering {
     }
     cholmod_factor* f = cholmod_analyze(&b, &c);
     for (int k = 0; k < 3; ++k) c.nrelax[k] = nrelax[k];
-    first.assign(first_.begin(), first_.end());
-    first.push_back(n);
+    first = first_;
     return f;
   }
 
@@ -143,6 +145,7 @@ class SupervariableOrdering {
     }
     const int nodes = static_cast<int>(first_.size());
     if (nodes == n) return -1;
+    first_.push_back(n);  // first_[g + 1]: the end of supervariable g's columns
     // The supervariables' graph, its upper triangle: the nodes of each one's first column.
     colPtr_.assign(static_cast<size_t>(nodes) + 1, 0);
     rowIdx_.clear();
@@ -247,11 +250,10 @@ class OrderingMemory {
     compressed = true;
     const auto* order = static_cast<const int*>(f->Perm);
     const auto* count = static_cast<const int*>(f->ColCount);
-    perm_.clear();
+    expandToColumns(order, static_cast<int>(f->n), first, perm_);
     double lnz = 0.0;  // a node column of count k (itself included) and width w: w (k - 1) w + w (w + 1) / 2
     for (size_t k = 0; k < f->n; ++k) {
-      const int g = order[k], w = first[g + 1] - first[g];
-      for (int j = first[g]; j < first[g + 1]; ++j) perm_.push_back(j);
+      const int w = first[order[k] + 1] - first[order[k]];
       lnz += static_cast<double>(w) * (count[k] - 1) * w + 0.5 * w * (w + 1.0);
     }
     fillPerEntry_ = lnz / std::max(static_cast<double>(cholmod_nnz(&a, &c)), 1.0);
@@ -259,6 +261,8 @@ class OrderingMemory {
   }
   /// The last analysis took the kept ordering.
   bool lastKept() const { return lastKept_; }
+  /// The columns' ordering of the last analysis (analyseMerged: the supervariables' expanded).
+  const std::vector<int>& permutation() const { return perm_; }
 
  private:
   // The analysis of `a` on the kept ordering, or nullptr when its fill per entry exceeds kKeptOrderingFill

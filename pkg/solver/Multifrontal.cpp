@@ -261,14 +261,10 @@ class Multifrontal final : public LinearSolver {
     const auto* s = static_cast<const int*>(f->s);
     if (compressed) {
       const int nodes = static_cast<int>(f->n);
+      perm_ = orderings_.permutation();      // the supervariables' ordering expanded to the columns
       std::vector<int>& start = nodeStart_;  // the first column of the k-th supervariable in the new order
       start.assign(static_cast<size_t>(nodes) + 1, 0);
-      perm_.clear();
-      for (int k = 0; k < nodes; ++k) {
-        const int g = perm[k];
-        for (int j = first[g]; j < first[g + 1]; ++j) perm_.push_back(j);
-        start[k + 1] = static_cast<int>(perm_.size());
-      }
+      for (int k = 0; k < nodes; ++k) start[k + 1] = start[k] + first[perm[k] + 1] - first[perm[k]];
       super_.resize(static_cast<size_t>(ns) + 1);
       pi_.resize(static_cast<size_t>(ns) + 1);
       s_.clear();
