@@ -89,6 +89,7 @@ const std::vector<Attribute>& table() {
        [](const EngineSettings& e) { return bp::object(e.step.model != ContactModel::RotationsLocked); }},
       plain<double>("reachFactor", [](EngineSettings& e) -> double& { return e.step.contacts.reachFactor; }),
       plain<double>("absoluteReach", [](EngineSettings& e) -> double& { return e.step.contacts.absoluteReach; }),
+      plain<double>("programReach", [](EngineSettings& e) -> double& { return e.step.contacts.programReach; }),
       plain<double>("minGap", [](EngineSettings& e) -> double& { return e.step.contacts.minGap; }),
       plain<int>("verifyRounds", [](EngineSettings& e) -> int& { return e.step.contacts.verifyRounds; }),
       plain<double>("verifyOverlap", [](EngineSettings& e) -> double& { return e.step.contacts.verifyOverlap; }),

@@ -523,6 +523,8 @@ void common(const Result& r, bp::dict& d) {
   d["coneResidual"] = r.coneResidual;
   d["forceResolution"] = r.forceResolution;
   d["addedContacts"] = r.addedContacts;
+  d["reserveContacts"] = r.reserveContacts;
+  d["reserveAdded"] = r.reserveAdded;
   d["softenedContacts"] = r.solve.softenedContacts;
   d["substeps"] = r.substeps;
   d["splitFrom"] = std::string(toString(r.splitFrom));

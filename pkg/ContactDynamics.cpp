@@ -42,6 +42,32 @@ void ContactDynamics::setSettings(const StepSettings& settings) {
 // `add`. Records the largest overlap of the new configuration in result.maxOverlap.
 int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& as, StepResult& result, bool add) {
   const StepSettings& s = settings_;
+  const double L = as.lengthScale;  // the settings' unit: the program's length (mean radii unless the step is short)
+  // The reserve first: a pair overlapping by more than verifyOverlap violates its linearised gap by more.
+  int added = 0;
+  if (!reserve_.empty()) {
+    const Eigen::VectorXd& y = solvedUnknowns(as);
+    const auto moves = [&](int disc) {
+      return as.unknown[disc][0] >= 0 || as.unknown[disc][1] >= 0 || as.unknown[disc][2] >= 0;
+    };
+    const auto violation = [&](const PotentialContact& pc) {
+      if (!moves(pc.i) && (pc.wall >= 0 ? as.wallUnknown[pc.wall] < 0 : !moves(pc.j))) return -1.0;
+      const ContactJacobian J = contactJacobian(scene, pc, as);
+      const std::array<double, 6> d = contactDisplacements(pc, as, y);
+      double closing = J.cN, slip = J.cT;
+      for (int k = 0; k < J.ndofs; ++k) {
+        closing += J.BN[k] * d[k];
+        slip += J.BT[k] * d[k];
+      }
+      const double mu = contactFriction(scene, pc, s.model);
+      const double nu = as.forceForm && s.dilation >= 0 ? std::min(s.dilation, mu) : mu;
+      return nu * std::abs(slip) - (pc.gap - closing);
+    };
+    double largest = 0.0;
+    const int moved = appendViolatedReserve(contacts_, reserve_, s.contacts.verifyOverlap * L, add, violation, largest);
+    result.reserveAdded += moved;
+    added += moved;
+  }
   moved_ = scene;
   // The pairs that can have met during the step: initial gap within the actual relative displacement.
   ReachInput swept;
@@ -67,14 +93,13 @@ int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& a
   touching.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
   touching.search = s.contacts.pairSearch;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
-  const double L = as.lengthScale;  // the settings' unit: the program's length (mean radii unless the step is short)
   if (mayMeetOutsideProgram(swept.discReach, s.contacts.minGap * L)) {
     checker_.find(scene, swept, s.contacts.triangulation, candidates_);
     appendSweptOverlaps(candidates_, scene.discs, swept.discReach, overlaps_);
   }
   double maxOverlap = 0.0;
-  const int added = appendMissedContacts(contacts_, overlaps_, scene.discs, scene.walls, s.contacts.verifyOverlap * L,
-                                         add, keys_, maxOverlap);
+  added += appendMissedContacts(contacts_, overlaps_, scene.discs, scene.walls, s.contacts.verifyOverlap * L, add,
+                                keys_, maxOverlap);
   result.maxOverlap = maxOverlap / as.meanRadius;  // reported in mean radii
   return added;
 }
@@ -95,8 +120,13 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
   StepResult result;
 
   const auto tc = Clock::now();
-  finder_.find(scene, stepReach(scene, s), s.contacts.triangulation, contacts_);
+  const ReachInput reach = stepReach(scene, s);
+  finder_.find(scene, reach, s.contacts.triangulation, contacts_);
   validateOverlaps(scene, contacts_);
+  reserve_.clear();
+  if (s.mode == StepMode::Dynamic && s.contacts.programReach < s.contacts.absoluteReach)
+    splitReserve(contacts_, reserve_, reach, reach.discReach, reach.wallReach, s.contacts.programReach,
+                 meanRadius(scene));
   result.contactSeconds = secondsSince(tc);
   result.nonEdgePairs = finder_.nonEdgePairs();
 
@@ -119,11 +149,17 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
       [&](bool add) { return addMissedContacts(scene, as, result, add); });
   const bool solved = result.solved();
   const Eigen::VectorXd& y = solvedUnknowns(as);
+  result.addedContacts -= result.reserveAdded;  // counted apart: not missed by the criterion
+  // The reserve is listed with the program's pairs, open: the answer keeps its constraints with no force.
+  const size_t programPairs = contacts_.size();
+  result.reserveContacts = static_cast<int>(reserve_.size());
+  contacts_.insert(contacts_.end(), reserve_.begin(), reserve_.end());
+  const auto blockOf = [&](size_t c) { return c < programPairs ? as.block[c] : -1; };
 
   // Contacts (scaled): displacement form p = lambda+ + lambda-, q = mu (lambda+ - lambda-) (docs/formulation.md);
   // force form p, q (, m) = sigma. Kinematics of eq. (33).
   const auto scaledForce = [&](size_t c, double& p, double& q, double* m = nullptr) {
-    const int b = as.block[c];
+    const int b = blockOf(c);
     if (as.forceForm) {
       const int k0 = lcp_.kinStart[b], k = lcp_.kinStart[b + 1] - k0;
       p = lcpSolution_.sigma[k0];
@@ -140,7 +176,7 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
   };
   double pMax = 0.0;
   for (size_t c = 0; c < contacts_.size(); ++c) {
-    const int b = as.block[c];
+    const int b = blockOf(c);
     if (b < 0) continue;
     double p, q;
     scaledForce(c, p, q);
@@ -160,15 +196,20 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
     out.b = out.wall ? scene.walls[pc.wall].id : scene.discs[pc.j].id;
     out.normal = pc.normal;
     out.gap = pc.gap;
-    out.mu = as.mu[c];
-    const int b = as.block[c];
-    if (!solved || b < 0) continue;
-    double pScaled, qScaled, mScaled;
-    scaledForce(c, pScaled, qScaled, &mScaled);
-    out.p = as.forceScale * pScaled;
-    out.q = as.forceScale * qScaled;
-    out.m = as.forceScale * as.meanRadius * mScaled;  // moments in F R (StepAssembler.hpp)
-    out.rollingLimit = as.rollingLimit[c];
+    const bool reserve = c >= programPairs;
+    out.mu = reserve ? contactFriction(scene, pc, s.model) : as.mu[c];
+    const int b = blockOf(c);
+    if (!solved || (b < 0 && !reserve)) continue;
+    double pScaled = 0.0, qScaled = 0.0, mScaled = 0.0;
+    if (!reserve) {
+      scaledForce(c, pScaled, qScaled, &mScaled);
+      out.p = as.forceScale * pScaled;
+      out.q = as.forceScale * qScaled;
+      out.m = as.forceScale * as.meanRadius * mScaled;  // moments in F R (StepAssembler.hpp)
+      out.rollingLimit = as.rollingLimit[c];
+    } else {
+      out.rollingLimit = contactRollingLimit(scene, pc, s.model);
+    }
     const ContactJacobian J = contactJacobian(scene, pc, as);
     const std::array<double, 6> d = contactDisplacements(pc, as, y);
     out.closing = J.cN;
@@ -178,6 +219,7 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
       out.slip += J.BT[k] * d[k];
       out.rolling += J.BR[k] * d[k];
     }
+    if (reserve) continue;  // open
     if (!as.previousTangential.empty() && lcp_.kinStart[b + 1] - lcp_.kinStart[b] >= 2)  // R_t (q - q_prev)
       out.elasticSlip = lcp_.compliance[lcp_.kinStart[b] + 1] * (out.q - as.previousTangential[c]) /
                         as.forceScale * as.lengthScale;

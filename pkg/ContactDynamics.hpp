@@ -65,6 +65,7 @@ class ContactDynamics {
   PotentialContactFinder finder_;
   PotentialContactFinder checker_;          ///< overlaps of the moved scene (a posteriori check)
   std::vector<PotentialContact> contacts_;
+  std::vector<PotentialContact> reserve_;      ///< potential contacts not in the program (programReach)
   std::vector<PotentialContact> overlaps_;    ///< pairs that overlap at the end of the step, or on the way
   std::vector<PotentialContact> candidates_;  ///< pairs that can meet during the step (the check)
   std::vector<long> keys_;

@@ -32,6 +32,37 @@ void SphereDynamics::setExport(const std::string& directory, const std::string& 
 int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAssembly& as, SphereStepResult& result,
                                       bool add) {
   const StepSettings& s = settings_;
+  const double L = as.lengthScale;  // the settings' unit: the program's length (mean radii unless the step is short)
+  // The reserve first: a pair overlapping by more than verifyOverlap violates its linearised gap by more.
+  int added = 0;
+  if (!reserve_.empty()) {
+    const Eigen::VectorXd& y = unknowns(as);
+    const auto moves = [&](int sphere) {
+      for (int k = 0; k < 6; ++k)
+        if (as.unknown[sphere][k] >= 0) return true;
+      return false;
+    };
+    const auto violation = [&](const SphereContact& pc) {
+      if (!moves(pc.i) && (pc.wall >= 0 ? as.wallUnknown[pc.wall] < 0 : !moves(pc.j))) return -1.0;
+      Vec3 t1, t2;
+      tangentBasis(pc.normal, t1, t2);
+      const SphereJacobian J = sphereJacobian(scene, pc, as, t1, t2);
+      const std::array<double, 12> d = sphereContactDisplacements(pc, as, y);
+      double closing = J.cN, s1 = J.cT1, s2 = J.cT2;
+      for (int k = 0; k < J.ndofs; ++k) {
+        closing += J.BN[k] * d[k];
+        s1 += J.BT1[k] * d[k];
+        s2 += J.BT2[k] * d[k];
+      }
+      const double mu = sphereContactFriction(scene, pc, s.model);
+      const double nu = as.forceForm && s.dilation >= 0 ? std::min(s.dilation, mu) : mu;
+      return nu * std::hypot(s1, s2) - (pc.gap - closing);
+    };
+    double largest = 0.0;
+    const int moved = appendViolatedReserve(contacts_, reserve_, s.contacts.verifyOverlap * L, add, violation, largest);
+    result.reserveAdded += moved;
+    added += moved;
+  }
   moved_ = scene;
   // The pairs that can have met during the step: initial gap within the actual relative displacement.
   SphereReach swept;
@@ -57,14 +88,13 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
   touching.maxPairsPerGrain = s.contacts.maxPairsPerGrain;
   touching.search = s.contacts.pairSearch;
   checker_.find(moved_, touching, s.contacts.triangulation, overlaps_);
-  const double L = as.lengthScale;  // the settings' unit: the program's length (mean radii unless the step is short)
   if (mayMeetOutsideProgram(swept.sphereReach, s.contacts.minGap * L)) {
     checker_.find(scene, swept, s.contacts.triangulation, candidates_);
     appendSweptOverlaps(candidates_, scene.spheres, swept.sphereReach, overlaps_);
   }
   double maxOverlap = 0.0;
-  const int added = appendMissedContacts(contacts_, overlaps_, scene.spheres, scene.walls, s.contacts.verifyOverlap * L,
-                                         add, keys_, maxOverlap);
+  added += appendMissedContacts(contacts_, overlaps_, scene.spheres, scene.walls, s.contacts.verifyOverlap * L, add,
+                                keys_, maxOverlap);
   result.maxOverlap = maxOverlap / as.meanRadius;  // reported in mean radii
   return added;
 }
@@ -83,8 +113,13 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
   SphereStepResult result;
 
   const auto tc = Clock::now();
-  finder_.find(scene, sphereStepReach(scene, s), s.contacts.triangulation, contacts_);
+  const SphereReach reach = sphereStepReach(scene, s);
+  finder_.find(scene, reach, s.contacts.triangulation, contacts_);
   validateOverlaps(scene, contacts_);
+  reserve_.clear();
+  if (s.mode == StepMode::Dynamic && s.contacts.programReach < s.contacts.absoluteReach)
+    splitReserve(contacts_, reserve_, reach, reach.sphereReach, reach.wallReach, s.contacts.programReach,
+                 meanRadius(scene));
   result.contactSeconds = secondsSince(tc);
   result.nonEdgePairs = finder_.nonEdgePairs();
 
@@ -109,6 +144,12 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
   const bool solved = result.solved();
   const Eigen::VectorXd& y = unknowns(as);
   const Eigen::VectorXd& z = solution_.z;
+  result.addedContacts -= result.reserveAdded;  // counted apart: not missed by the criterion
+  // The reserve is listed with the program's pairs, open: the answer keeps its constraints with no force.
+  const size_t programPairs = contacts_.size();
+  result.reserveContacts = static_cast<int>(reserve_.size());
+  contacts_.insert(contacts_.end(), reserve_.begin(), reserve_.end());
+  const auto blockOf = [&](size_t c) { return c < programPairs ? as.block[c] : -1; };
 
   // Forces (scaled): p = z_0, q = -mu (z_1, z_2) in (t1, t2) (SphereAssembler.hpp); frictionless: p = z.
   // The force form: sigma = (p, q1, q2).
@@ -140,7 +181,7 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
   };
   double pMax = 0.0;
   for (size_t c = 0; c < contacts_.size(); ++c)
-    if (solved && as.block[c] >= 0) pMax = std::max(pMax, scaledForce(c).p);
+    if (solved && blockOf(c) >= 0) pMax = std::max(pMax, scaledForce(c).p);
   const double activeBelow = 100.0 * s.solver.tolerance * std::max(1.0, pMax);  // scaled
   result.contacts.resize(contacts_.size());
   result.wallForces.assign(scene.walls.size(), Vec3::Zero());
@@ -155,15 +196,22 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
     out.b = out.wall ? scene.walls[pc.wall].id : scene.spheres[pc.j].id;
     out.normal = pc.normal;
     out.gap = pc.gap;
-    out.mu = as.mu[c];
-    if (!solved || as.block[c] < 0) continue;
-    const Force f = scaledForce(c);
-    const Vec3& t1 = as.tangent[c][0];
-    const Vec3& t2 = as.tangent[c][1];
-    out.p = as.forceScale * f.p;
-    out.q = as.forceScale * (f.q1 * t1 + f.q2 * t2);
-    out.rollingLimit = as.rollingLimit[c];
-    out.m = as.forceScale * as.meanRadius * (f.m1 * t1 + f.m2 * t2);  // moments in F R
+    const bool reserve = c >= programPairs;
+    out.mu = reserve ? sphereContactFriction(scene, pc, s.model) : as.mu[c];
+    if (!solved || (blockOf(c) < 0 && !reserve)) continue;
+    Vec3 t1, t2;
+    if (!reserve) {
+      const Force f = scaledForce(c);
+      t1 = as.tangent[c][0];
+      t2 = as.tangent[c][1];
+      out.p = as.forceScale * f.p;
+      out.q = as.forceScale * (f.q1 * t1 + f.q2 * t2);
+      out.rollingLimit = as.rollingLimit[c];
+      out.m = as.forceScale * as.meanRadius * (f.m1 * t1 + f.m2 * t2);  // moments in F R
+    } else {
+      tangentBasis(pc.normal, t1, t2);
+      out.rollingLimit = sphereContactRollingLimit(scene, pc, s.model);
+    }
     const SphereJacobian J = sphereJacobian(scene, pc, as, t1, t2);
     const std::array<double, 12> d = sphereContactDisplacements(pc, as, y);
     double closing = J.cN, s1 = J.cT1, s2 = J.cT2, roll1 = 0.0, roll2 = 0.0;
@@ -177,6 +225,8 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
     out.closing = closing;
     out.slip = s1 * t1 + s2 * t2;
     out.rolling = roll1 * t1 + roll2 * t2;
+    if (reserve) continue;  // open
+    const Force f = scaledForce(c);
     if (!as.previousTangential.empty()) {  // R_t (q - q_prev)
       const int k0 = lcp_.kinStart[as.block[c]];
       if (lcp_.kinStart[as.block[c] + 1] - k0 >= 3)

@@ -59,6 +59,7 @@ class SphereDynamics {
   SphereContactFinder finder_;
   SphereContactFinder checker_;  ///< overlaps of the moved scene (a posteriori check)
   std::vector<SphereContact> contacts_;
+  std::vector<SphereContact> reserve_;  ///< potential contacts not in the program (programReach)
   std::vector<SphereContact> overlaps_;    ///< pairs that overlap at the end of the step, or on the way
   std::vector<SphereContact> candidates_;  ///< pairs that can meet during the step (the check)
   std::vector<long> keys_;

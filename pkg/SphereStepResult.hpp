@@ -57,6 +57,11 @@ struct SphereStepResult {
   int substeps = 1;                           ///< 1, or the number of substeps the step was split into
   SolverStatus splitFrom = SolverStatus::Solved;  ///< when substeps > 1: the status that made it split
   int addedContacts = 0;                      ///< pairs the criterion missed, added by the a posteriori check
+  /// The reserve (ContactSettings::programReach): potential contacts left out of every solve of the step, the
+  /// answer keeping their constraint with no force (`contacts` lists them, open), and those a violated
+  /// constraint brought into a re-solve.
+  int reserveContacts = 0;
+  int reserveAdded = 0;
   /// Largest overlap of the new configuration or on the way to it (a pair passing through another), in mean
   /// radii.
   double maxOverlap = 0.0;

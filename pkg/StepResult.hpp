@@ -73,6 +73,11 @@ struct StepResult {
   SolverStatus splitFrom = SolverStatus::Solved;
   int addedContacts = 0;                ///< pairs the criterion missed that overlapped after the solve, added
                                         ///< before solving again (ContactSettings::verifyRounds)
+  /// The reserve (ContactSettings::programReach): potential contacts left out of every solve of the step, the
+  /// answer keeping their constraint with no force (`contacts` lists them, open), and those a violated
+  /// constraint brought into a re-solve.
+  int reserveContacts = 0;
+  int reserveAdded = 0;
   /// Largest overlap of the new configuration or on the way to it (a pair passing through another), in mean
   /// radii.
   double maxOverlap = 0.0;

@@ -35,6 +35,73 @@ int appendMissedContacts(std::vector<Contact>& contacts, const std::vector<Conta
   return added;
 }
 
+/// A reserve smaller than this share of the potential set stays in the program: it would spare the solves
+/// too little for the re-solve it costs whenever a pair of it is violated. On the 1,500-disc column (paper 5.1)
+/// at 100 steps the reserve would be 5-10 % of the pairs, and a pair of it (pushed by a collision within the
+/// step, which the free flight does not predict) is violated on a third of the steps; at 25 steps it is three
+/// quarters of the pairs.
+constexpr double kReserveMinimumShare = 0.5;
+
+/// The reserve (ContactSettings::programReach): moves every pair of `contacts` whose initial gap exceeds
+/// `cutoff(pair)` (the program's criterion) to `reserve`, both in their order, when they are at least
+/// kReserveMinimumShare of them; otherwise `contacts` is left as it is and `reserve` empty.
+template <class Contact, class Cutoff>
+void splitReserve(std::vector<Contact>& contacts, std::vector<Contact>& reserve, Cutoff cutoff) {
+  reserve.clear();
+  std::vector<char> out(contacts.size());
+  size_t count = 0;
+  for (size_t k = 0; k < contacts.size(); ++k) count += out[k] = contacts[k].gap > cutoff(contacts[k]);
+  if (count == 0 || static_cast<double>(count) < kReserveMinimumShare * static_cast<double>(contacts.size())) return;
+  size_t kept = 0;
+  for (size_t k = 0; k < contacts.size(); ++k) {
+    if (out[k])
+      reserve.push_back(contacts[k]);
+    else
+      contacts[kept++] = contacts[k];
+  }
+  contacts.resize(kept);
+}
+
+/// splitReserve with the program's criterion (ContactSettings::programReach): the step's gap criterion
+/// (`reach`: reachFactor, minGap; the grains' and walls' free flights) with absoluteReach replaced by
+/// `programReach`; `rMean` as for the search.
+template <class Contact, class Reach, class Vec>
+void splitReserve(std::vector<Contact>& contacts, std::vector<Contact>& reserve, const Reach& reach,
+                  const std::vector<Vec>& grainReach, const std::vector<Vec>& wallReach, double programReach,
+                  double rMean) {
+  const struct {
+    double reachFactor, absoluteReach, minGap;
+  } program{reach.reachFactor, programReach, reach.minGap};
+  splitReserve(contacts, reserve, [&](const Contact& c) {
+    return gapCriterion(program, rMean, grainReach[c.i], c.wall >= 0 ? wallReach[c.wall] : grainReach[c.j]);
+  });
+}
+
+/// Moves to `contacts` (when `add`) every pair of `reserve` whose constraint the solve's answer violates by
+/// more than `threshold`: `violation(pair)` (length units) is how far the pair's linearised gap after the step
+/// falls short of what a pair without force must keep (nu |slip|, eq. 8 with the flow rule), or a negative
+/// number for a pair the program cannot move. Returns how many were moved; `largest` receives the largest
+/// violation of the pairs left in the reserve (0 if none).
+template <class Contact, class Violation>
+int appendViolatedReserve(std::vector<Contact>& contacts, std::vector<Contact>& reserve, double threshold, bool add,
+                          Violation violation, double& largest) {
+  largest = 0.0;
+  int added = 0;
+  size_t kept = 0;
+  for (size_t k = 0; k < reserve.size(); ++k) {
+    const double v = violation(reserve[k]);
+    if (add && v > threshold) {
+      contacts.push_back(reserve[k]);
+      ++added;
+      continue;
+    }
+    largest = std::max(largest, v);
+    reserve[kept++] = reserve[k];
+  }
+  reserve.resize(kept);
+  return added;
+}
+
 /// False when no pair outside the program can have met during the step: every pair that is not a potential
 /// contact has an initial gap above minGap rMean (`minGapLength`, the criterion's floor), and a pair can meet
 /// only if its gap is within its relative displacement, at most twice the largest `displacement`. Then the

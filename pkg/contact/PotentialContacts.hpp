@@ -58,6 +58,11 @@ struct ContactSettings {
   double reachFactor = 2.0;
   /// Factor on the sum of the two free-flight displacements. Range >= 0.
   double absoluteReach = 0.5;
+  /// The pairs of the potential set that enter a dynamic step's first solve: those within the criterion with
+  /// absoluteReach replaced by this (the rest, the reserve, zero-force pairs of the same model, enter a
+  /// re-solve only where the answer violates their constraint: docs/formulation.md, "The reserve"). A value
+  /// >= absoluteReach puts the whole potential set in the first solve. Range >= 0.
+  double programReach = 0.1;
   /// Gap always kept, in units of the step's program length (mean radii; in a short dynamic step the loads'
   /// motion times StepSettings::loadLengthFactor, stepReach). Range >= 0.
   double minGap = 0.1;

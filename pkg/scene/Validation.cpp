@@ -114,6 +114,8 @@ void validateSettings(const StepSettings& s) {
     fail(who, "contacts.reachFactor", s.contacts.reachFactor, "[0, inf)");
   if (!(s.contacts.absoluteReach >= 0 && std::isfinite(s.contacts.absoluteReach)))
     fail(who, "contacts.absoluteReach", s.contacts.absoluteReach, "[0, inf)");
+  if (!(s.contacts.programReach >= 0 && std::isfinite(s.contacts.programReach)))
+    fail(who, "contacts.programReach", s.contacts.programReach, "[0, inf)");
   if (!(s.contacts.minGap >= 0 && std::isfinite(s.contacts.minGap)))
     fail(who, "contacts.minGap", s.contacts.minGap, "[0, inf)");
   if (!(s.contacts.verifyRounds >= 0)) fail(who, "contacts.verifyRounds", s.contacts.verifyRounds, "[0, inf)");

@@ -101,6 +101,7 @@ def _run(label, key):
                   "iterations": d["iterations"], "residual": d["residual"], "looseGrains": d.get("looseGrains"),
                   "looseDiscs": d.get("looseGrains"),
                   "substeps": d.get("substeps", 1), "softenedContacts": d.get("softenedContacts", 0),
+                  "reserveContacts": d.get("reserveContacts", 0), "reserveAdded": d.get("reserveAdded", 0),
                   "flowRuleResidual": d.get("flowRuleResidual"),
                   "penetration": d.get("penetration"), "coneResidual": d.get("coneResidual"),
                   "forceResolution": d.get("forceResolution"), "seconds": d.get("stepSeconds")})
@@ -159,7 +160,8 @@ def stepLog(label=_LABEL):
     its settings change or O.iter jumps, e.g. after O.load): iter, time, status ('solved', 'almost solved',
     'stalled', ...), stalled (the solve ended on the stall rule), iterations, final residual, looseGrains (discs
     or spheres touching nothing; also as looseDiscs), substeps, softenedContacts (contacts whose tangential spring
-    was softened to release a jammed Coulomb step, releaseJams), seconds (the step's wall time), and the sliding
+    was softened to release a jammed Coulomb step, releaseJams), reserveContacts and reserveAdded (potential
+    contacts kept out of the solves, and those a violated constraint brought in: programReach), seconds (the step's wall time), and the sliding
     rule checked contact by contact on the answer (None for a step that did not solve; of the last substep
     when split): flowRuleResidual (mean radii, weighted by the forces over the largest normal force p_max: the
     largest (p/p_max)|gap' - nu |slip|| + ((mu p - |q|)/p_max)|slip| + max(0, -q slip)/p_max, slip the

@@ -18,13 +18,14 @@ SOLVER_OPTIONS = (("acceptable_tolerance", "acceptableTolerance", float),
                   ("centrality_correctors", "centralityCorrectors", int),
                   ("reach_factor", "reachFactor", float),
                   ("absolute_reach", "absoluteReach", float),
+                  ("program_reach", "programReach", float),
                   ("export_problem", "exportProblem", str))
 
 
 def addSolverArguments(parser):
     """--acceptable-tolerance, --stall-iterations, --max-iterations, --tangential-compliance, --load-length-factor,
     --rolling-resistance,
-    --split-almost-solved, --halves-after-split, --release-jams, --centrality-correctors, --reach-factor, --absolute-reach, --export-problem (default:
+    --split-almost-solved, --halves-after-split, --release-jams, --centrality-correctors, --reach-factor, --absolute-reach, --program-reach, --export-problem (default:
     the engine's; --tangential-compliance 0 is the rigid rule; --rolling-resistance ETA replaces the materials'
     rolling resistance; --split-almost-solved 0 accepts almost solved steps as they are; --release-jams 0 keeps every spring as set; --export-problem DIR
     writes every solve's program there, for gcd-solve)."""

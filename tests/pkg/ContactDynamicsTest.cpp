@@ -428,5 +428,87 @@ TEST(ContactDynamics, PairsThatPassThroughEachOtherWithinTheStepAreAdded) {
   EXPECT_NEAR(r.discs[1].vel.x(), 14.75, 1e-6);
 }
 
+// A column of 400 settled discs (12 wide, about 40 high), its side wall at x = 12 removed: it collapses.
+Scene openedColumn() {
+  DepositionSpec spec;
+  spec.count = 400;
+  spec.width = 12.0;
+  spec.seed = 5;
+  Scene scene = depositedBox(spec);
+  scene.walls.pop_back();  // the gate at x = width
+  return scene;
+}
+
+// The reserve (ContactSettings::programReach): a collapsing column's long steps (most pairs of the potential
+// set far apart) solved with only the pairs of the narrower criterion, the others entering a re-solve where the
+// answer violates their constraint, give the answer of the whole set: the same positions and potential
+// contacts, the reserve listed open with no force, and the full model's KKT conditions on every listed pair,
+// the reserve's included (without the re-solves a reserve pair's constraint is violated by 0.004-0.44 L and the
+// positions move by up to 0.48 L). The reserve threshold is near the solver's (verifyOverlap 1e-7 L); the
+// positions agree as well as the whole set's own answer at 1e-9 agrees with it at 1e-12 (3e-5-1.5e-4 L, the
+// top of the column the least resolved).
+TEST(ContactDynamics, TheReserveGivesTheAnswerOfTheWholePotentialSet) {
+  Scene scene = openedColumn();
+  StepSettings whole = packingStep();
+  whole.dt = 0.4;
+  whole.solver.tolerance = 1e-9;
+  whole.contacts.verifyOverlap = 1e-7;
+  whole.contacts.programReach = whole.contacts.absoluteReach;
+  StepSettings reserved = whole;
+  reserved.contacts.programReach = 0.1;
+  ContactDynamics a(whole), b(reserved);
+  int withReserve = 0, reSolved = 0;
+  for (int step = 0; step < 6; ++step) {
+    const StepResult ra = a.step(scene);
+    const StepResult rb = b.step(scene);
+    ASSERT_EQ(ra.solve.status, SolverStatus::Solved) << step;
+    ASSERT_EQ(rb.solve.status, SolverStatus::Solved) << step;
+    EXPECT_EQ(ra.reserveContacts, 0);
+    EXPECT_EQ(rb.potentialContacts, ra.potentialContacts) << step;
+    withReserve += rb.reserveContacts > ra.potentialContacts / 2;
+    reSolved += rb.reserveAdded > 0;
+    double dx = 0.0;
+    for (size_t i = 0; i < scene.discs.size(); ++i) dx = std::max(dx, (ra.discs[i].pos - rb.discs[i].pos).norm());
+    EXPECT_LT(dx, 1e-3 * rb.lengthScale) << step;  // the whole set's own answer moves by 1.5e-4 L at 1e-12
+    // The reserve is listed open with no force. (The forces themselves need not agree: a rigid packing's
+    // contact forces are not unique, only their resultants, which the equilibrium below checks.)
+    for (size_t k = rb.contacts.size() - rb.reserveContacts; k < rb.contacts.size(); ++k) {
+      EXPECT_EQ(rb.contacts[k].p, 0.0);
+      EXPECT_EQ(rb.contacts[k].state, ContactState::Open);
+    }
+    const KktReport k = checkKkt(scene, reserved, rb);
+    EXPECT_LT(k.penetration, 1e-6) << step;
+    EXPECT_LT(k.equilibrium, 1e-5) << step;
+    ContactDynamics::apply(ra, scene);
+  }
+  EXPECT_GE(withReserve, 3);
+  EXPECT_GE(reSolved, 1);
+}
+
+// The same column with non-associated sliding (nu = 0.2 < mu = 0.55, the force form, with the default
+// tangential spring): every step solved, and the flow rule checked pair by pair on the answer
+// (StepResult::penetration, the largest nu |slip| - gap' of every listed pair, the reserve's included) holds on
+// the whole potential set. Without the re-solves it is violated by 0.10 and 0.17 mean radii on the two steps
+// that add reserve pairs: pairs that slide past each other apart, which the overlap check does not see.
+TEST(ContactDynamics, TheReserveKeepsTheNonAssociatedRuleOnEveryPotentialContact) {
+  Scene scene = openedColumn();
+  StepSettings s = packingStep(0.2);
+  s.dt = 0.4;
+  s.tangentialCompliance = StepSettings{}.tangentialCompliance;
+  s.contacts.verifyOverlap = 1e-7;
+  ContactDynamics dyn(s);
+  int withReserve = 0, reSolved = 0;
+  for (int step = 0; step < 6; ++step) {
+    const StepResult r = dyn.step(scene);
+    ASSERT_TRUE(r.solved()) << step;
+    withReserve += r.reserveContacts > r.potentialContacts / 2;
+    reSolved += r.reserveAdded > 0;
+    EXPECT_LT(r.penetration, 1e-6) << step;
+    ContactDynamics::apply(r, scene);
+  }
+  EXPECT_GE(withReserve, 3);
+  EXPECT_GE(reSolved, 1);
+}
+
 }  // namespace
 }  // namespace gcd::test

@@ -215,6 +215,9 @@ def test_bad_settings_are_rejected_when_set():
         e.releaseJams = 11
     e.releaseJams = 0
     assert e.releaseJams == 0
+    assert e.programReach == 0.1 and e.absoluteReach == 0.5
+    with pytest.raises(ValueError, match=r"programReach = -0.5 is outside its allowed range \[0, inf\)"):
+        e.programReach = -0.5
     assert e.pairSearch == "auto" and e.reuseOrdering is False
     with pytest.raises(ValueError, match="pairSearch = 'octree' is outside its allowed values"):
         e.pairSearch = "octree"
