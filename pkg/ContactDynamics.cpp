@@ -37,11 +37,13 @@ void ContactDynamics::setSettings(const StepSettings& settings) {
   settings_ = settings;
 }
 
-// The scene moved by the current solution; pairs overlapping there by more than the verification
-// threshold that are not potential contacts are appended to contacts_ (with their initial geometry) when
-// `add`. Records the largest overlap of the new configuration in result.maxOverlap.
-int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& as, StepResult& result, bool add) {
+// After solve round `round` (while round < verifyRounds): the reserve's pairs whose constraint the answer
+// violates, then the pairs overlapping in the scene moved by the answer by more than the verification threshold
+// that are not potential contacts, are appended to contacts_ (with their initial geometry). Records the largest
+// overlap of the new configuration in result.maxOverlap.
+int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& as, StepResult& result, int round) {
   const StepSettings& s = settings_;
+  const bool add = round < s.contacts.verifyRounds;
   const double L = as.lengthScale;  // the settings' unit: the program's length (mean radii unless the step is short)
   // The reserve first: a pair overlapping by more than verifyOverlap violates its linearised gap by more.
   int added = 0;
@@ -63,8 +65,9 @@ int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& a
       const double nu = as.forceForm && s.dilation >= 0 ? std::min(s.dilation, mu) : mu;
       return nu * std::abs(slip) - (pc.gap - closing);
     };
-    double largest = 0.0;
-    const int moved = appendViolatedReserve(contacts_, reserve_, s.contacts.verifyOverlap * L, add, violation, largest);
+    // The last round that may add takes the whole reserve if any of it is still violated.
+    const int moved = appendViolatedReserve(contacts_, reserve_, s.contacts.verifyOverlap * L, kReserveMargin * L, add,
+                                            round + 1 == s.contacts.verifyRounds, violation);
     result.reserveAdded += moved;
     added += moved;
   }
@@ -124,7 +127,7 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
   finder_.find(scene, reach, s.contacts.triangulation, contacts_);
   validateOverlaps(scene, contacts_);
   reserve_.clear();
-  if (s.mode == StepMode::Dynamic && s.contacts.programReach < s.contacts.absoluteReach)
+  if (s.mode == StepMode::Dynamic && s.contacts.verifyRounds > 0 && s.contacts.programReach < s.contacts.absoluteReach)
     splitReserve(contacts_, reserve_, reach, reach.discReach, reach.wallReach, s.contacts.programReach,
                  meanRadius(scene));
   result.contactSeconds = secondsSince(tc);
@@ -146,7 +149,7 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
                             : solver_->solve(conic_, conicSolution_);
       },
       [&]() -> const Eigen::VectorXd& { return solvedUnknowns(as); },
-      [&](bool add) { return addMissedContacts(scene, as, result, add); });
+      [&](int round) { return addMissedContacts(scene, as, result, round); });
   const bool solved = result.solved();
   const Eigen::VectorXd& y = solvedUnknowns(as);
   result.addedContacts -= result.reserveAdded;  // counted apart: not missed by the criterion

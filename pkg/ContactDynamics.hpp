@@ -56,7 +56,7 @@ class ContactDynamics {
   /// `last`: an AlmostSolved result will be accepted as it is (not split further), and so is released too
   /// (StepSettings::releaseJams).
   StepResult stepOnce(const Scene& scene, bool last);
-  int addMissedContacts(const Scene& scene, const StepAssembly& as, StepResult& result, bool add);
+  int addMissedContacts(const Scene& scene, const StepAssembly& as, StepResult& result, int round);
   /// Unknowns of the last solve (scaled).
   const Eigen::VectorXd& solvedUnknowns(const StepAssembly& as) const;
 

@@ -26,12 +26,14 @@ void SphereDynamics::setSettings(const StepSettings& settings) {
 
 void SphereDynamics::setExport(const std::string& directory, const std::string& stem) { export_.set(directory, stem); }
 
-// The scene moved by the current solution; pairs overlapping there by more than the verification threshold
-// that are not potential contacts are appended to contacts_ (with their initial geometry) when `add`.
-// Records the largest overlap of the new configuration in result.maxOverlap.
+// After solve round `round` (while round < verifyRounds): the reserve's pairs whose constraint the answer
+// violates, then the pairs overlapping in the scene moved by the answer by more than the verification threshold
+// that are not potential contacts, are appended to contacts_ (with their initial geometry). Records the largest
+// overlap of the new configuration in result.maxOverlap.
 int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAssembly& as, SphereStepResult& result,
-                                      bool add) {
+                                      int round) {
   const StepSettings& s = settings_;
+  const bool add = round < s.contacts.verifyRounds;
   const double L = as.lengthScale;  // the settings' unit: the program's length (mean radii unless the step is short)
   // The reserve first: a pair overlapping by more than verifyOverlap violates its linearised gap by more.
   int added = 0;
@@ -58,8 +60,9 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
       const double nu = as.forceForm && s.dilation >= 0 ? std::min(s.dilation, mu) : mu;
       return nu * std::hypot(s1, s2) - (pc.gap - closing);
     };
-    double largest = 0.0;
-    const int moved = appendViolatedReserve(contacts_, reserve_, s.contacts.verifyOverlap * L, add, violation, largest);
+    // The last round that may add takes the whole reserve if any of it is still violated.
+    const int moved = appendViolatedReserve(contacts_, reserve_, s.contacts.verifyOverlap * L, kReserveMargin * L, add,
+                                            round + 1 == s.contacts.verifyRounds, violation);
     result.reserveAdded += moved;
     added += moved;
   }
@@ -117,7 +120,7 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
   finder_.find(scene, reach, s.contacts.triangulation, contacts_);
   validateOverlaps(scene, contacts_);
   reserve_.clear();
-  if (s.mode == StepMode::Dynamic && s.contacts.programReach < s.contacts.absoluteReach)
+  if (s.mode == StepMode::Dynamic && s.contacts.verifyRounds > 0 && s.contacts.programReach < s.contacts.absoluteReach)
     splitReserve(contacts_, reserve_, reach, reach.sphereReach, reach.wallReach, s.contacts.programReach,
                  meanRadius(scene));
   result.contactSeconds = secondsSince(tc);
@@ -140,7 +143,7 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
                             : solver_->solve(problem_, solution_);
       },
       [&]() -> const Eigen::VectorXd& { return unknowns(as); },
-      [&](bool add) { return addMissedContacts(scene, as, result, add); });
+      [&](int round) { return addMissedContacts(scene, as, result, round); });
   const bool solved = result.solved();
   const Eigen::VectorXd& y = unknowns(as);
   const Eigen::VectorXd& z = solution_.z;

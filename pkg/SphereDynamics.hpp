@@ -50,7 +50,7 @@ class SphereDynamics {
   /// `last`: an AlmostSolved result will be accepted as it is (not split further), and so is released too
   /// (StepSettings::releaseJams).
   SphereStepResult stepOnce(const SphereScene& scene, bool last);
-  int addMissedContacts(const SphereScene& scene, const SphereAssembly& as, SphereStepResult& result, bool add);
+  int addMissedContacts(const SphereScene& scene, const SphereAssembly& as, SphereStepResult& result, int round);
   /// The scaled unknowns of the last solve (of the conic program or of the force form).
   const Eigen::VectorXd& unknowns(const SphereAssembly& as) const { return as.forceForm ? lcpSolution_.y : solution_.y; }
 

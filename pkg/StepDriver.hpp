@@ -31,11 +31,13 @@ class ProblemExport {
 };
 
 /// One (sub)step's solves (StepResult or SphereStepResult `result`): assemble() builds the program (timed into
-/// result.assemblySeconds), solve() returns its SolveInfo, unknowns() the solved scaled y, addMissed(add)
-/// appends the pairs the a-posteriori check finds overlapping (only when `add`) and returns their number. In
+/// result.assemblySeconds), solve() returns its SolveInfo, unknowns() the solved scaled y, addMissed(round)
+/// appends the pairs the a-posteriori check finds overlapping, and the reserve's pairs whose constraint the
+/// answer violates (only while round < contacts.verifyRounds) and returns their number. In
 /// the static limit an unknown beyond mechanismBound makes the solve Unbounded (the regularised limit shows a
 /// load nothing carries as an enormous displacement); while the check adds pairs (at most
-/// contacts.verifyRounds times) the step is solved again, the statistics accumulated.
+/// contacts.verifyRounds times) the step is solved again: the status and residuals are the last solve's, the
+/// cost (iterations, factorisations, seconds) that of all of them.
 template <class Result, class Assemble, class Solve, class Unknowns, class AddMissed>
 void solveWithContactCheck(const StepSettings& s, Result& result, Assemble assemble, Solve solve, Unknowns unknowns,
                            AddMissed addMissed) {
@@ -44,16 +46,19 @@ void solveWithContactCheck(const StepSettings& s, Result& result, Assemble assem
     assemble();
     result.assemblySeconds += secondsSince(ta);
     const SolveInfo info = solve();
-    if (round == 0)
+    if (round > 0) {  // a re-solve with the contacts the check added: its answer replaces the earlier one's
+      const SolveInfo earlier = result.solve;
       result.solve = info;
-    else
-      result.solve.accumulate(info);  // a re-solve with the contacts the check added
+      result.solve.accumulateCost(earlier);
+    } else {
+      result.solve = info;
+    }
     const auto& y = unknowns();
     if (s.mode == StepMode::Static && result.solved() && y.size() > 0 && y.template lpNorm<Eigen::Infinity>() > s.mechanismBound)
       result.solve.status = SolverStatus::Unbounded;
     if (!result.solved()) break;
     const auto tv = Clock::now();
-    const int added = addMissed(round < s.contacts.verifyRounds);
+    const int added = addMissed(round);
     result.contactSeconds += secondsSince(tv);
     if (added == 0) break;
     result.addedContacts += added;

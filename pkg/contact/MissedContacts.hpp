@@ -77,25 +77,40 @@ void splitReserve(std::vector<Contact>& contacts, std::vector<Contact>& reserve,
   });
 }
 
-/// Moves to `contacts` (when `add`) every pair of `reserve` whose constraint the solve's answer violates by
-/// more than `threshold`: `violation(pair)` (length units) is how far the pair's linearised gap after the step
-/// falls short of what a pair without force must keep (nu |slip|, eq. 8 with the flow rule), or a negative
-/// number for a pair the program cannot move. Returns how many were moved; `largest` receives the largest
-/// violation of the pairs left in the reserve (0 if none).
+/// How close to violated (in units of the program's length) a reserve pair must be to join a re-solve that a
+/// violated one causes: the re-solve moves the grains near the violated pairs, and their neighbours' pairs
+/// with them. On the 3,000-sphere column at dt-bar = 0.16 the re-solve with only the violated pairs (14) left
+/// one more violated, which cost a third solve; with those within 0.1 L (31), none.
+constexpr double kReserveMargin = 0.1;
+
+/// The reserve's pairs after a solve (when `add`): if any pair's constraint is violated by more than
+/// `threshold` — `violation(pair)` (length units) is how far the pair's linearised gap after the step falls
+/// short of what a pair without force must keep (nu |slip|, eq. 8 with the flow rule), or a negative number for
+/// a pair the program cannot move — every pair within `margin` of violation (violation > -margin) is moved to
+/// `contacts`; with `whole`, the whole reserve is (the last re-solve the check may take is then the whole
+/// potential set's, and no violation can be left). Returns how many were moved.
 template <class Contact, class Violation>
-int appendViolatedReserve(std::vector<Contact>& contacts, std::vector<Contact>& reserve, double threshold, bool add,
-                          Violation violation, double& largest) {
-  largest = 0.0;
+int appendViolatedReserve(std::vector<Contact>& contacts, std::vector<Contact>& reserve, double threshold,
+                          double margin, bool add, bool whole, Violation violation) {
+  if (!add) return 0;
+  std::vector<double> v(reserve.size());
+  bool any = false;
+  for (size_t k = 0; k < reserve.size(); ++k) any = (v[k] = violation(reserve[k])) > threshold || any;
+  if (!any) return 0;
+  if (whole) {
+    const int added = static_cast<int>(reserve.size());
+    contacts.insert(contacts.end(), reserve.begin(), reserve.end());
+    reserve.clear();
+    return added;
+  }
   int added = 0;
   size_t kept = 0;
   for (size_t k = 0; k < reserve.size(); ++k) {
-    const double v = violation(reserve[k]);
-    if (add && v > threshold) {
+    if (v[k] > -margin) {
       contacts.push_back(reserve[k]);
       ++added;
       continue;
     }
-    largest = std::max(largest, v);
     reserve[kept++] = reserve[k];
   }
   reserve.resize(kept);
