@@ -9,7 +9,7 @@ import textwrap
 import pytest
 
 import yade
-from yade import utils
+from yade import Vector3, utils
 
 import gcd
 from gcd import collapse, study
@@ -264,6 +264,46 @@ def test_a_time_step_whose_free_flight_reaches_the_whole_column_is_refused(O):
     engine.maxPairsPerGrain = 100  # all pairs allowed: the step is taken
     O.step()
     assert O.iter == 1 and engine.info()["potentialContacts"] >= 150 * 149 // 2
+
+
+def test_the_reserve_gives_the_whole_potential_sets_answer_through_the_engine(O):
+    # A 150-disc column in long steps (dt-bar 0.3): most potential contacts are far pairs, kept out of the first
+    # solve (programReach) and brought in where the answer violates their constraint. The engine with the
+    # reserve and the one with the whole set (programReach = absoluteReach) move the discs alike, step after step
+    # from the same state; the reserve is listed among the contacts, open, with no force.
+    col = collapse.buildColumn(O, particles=150, settleSteps=0, verbose=False)
+    O.bodies.erase(col.gate)
+    O.dt = 0.3 * math.sqrt(col.height(O) / 9.81)
+    ids = [b.id for b in O.bodies if b.dynamic]
+    rmean = sum(O.bodies[i].shape.radius for i in ids) / len(ids)
+    reserved = gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), tolerance=1e-9, verifyOverlap=1e-7, label="reserved")
+    whole = gcd.ContactDynamicsEngine(gravity=(0, -9.81, 0), tolerance=1e-9, verifyOverlap=1e-7, programReach=0.5,
+                                      label="whole")
+    assert reserved.programReach == 0.1
+    used = added = 0
+    for _ in range(5):
+        start = [(i, Vector3(O.bodies[i].state.pos), Vector3(O.bodies[i].state.vel), O.bodies[i].state.ori,
+                  Vector3(O.bodies[i].state.angVel)) for i in ids]
+        O.engines = [reserved]
+        O.step()
+        mine = {i: Vector3(O.bodies[i].state.pos) for i in ids}
+        log = gcd.stepLog("reserved")[-1]
+        info = gcd.info("reserved")
+        assert log["status"] == "solved" and log["penetration"] < 1e-6
+        contacts = gcd.contacts("reserved")
+        assert len(contacts) == info["potentialContacts"]
+        if log["reserveContacts"] > 0:
+            assert all(c["p"] == 0.0 and c["state"] == "open" for c in contacts[-log["reserveContacts"]:])
+        used += log["reserveContacts"] > info["potentialContacts"] / 2
+        added += log["reserveAdded"]
+        for i, pos, vel, ori, w in start:
+            b = O.bodies[i]
+            b.state.pos, b.state.vel, b.state.ori, b.state.angVel = pos, vel, ori, w
+        O.engines = [whole]
+        O.step()
+        assert gcd.stepLog("whole")[-1]["reserveContacts"] == 0
+        assert max((mine[i] - O.bodies[i].state.pos).norm() for i in ids) < 1e-3 * rmean
+    assert used >= 3 and added >= 1
 
 
 def test_column_of_200_discs_runs_without_penetration(O):
