@@ -15,10 +15,15 @@ namespace {
 
 // How long each side spins before it sleeps: the caller waiting for the task (the two halves of a split are
 // balanced, so the wait is short), and the second thread waiting for the next task (the interior-point loop
-// hands it the next one within microseconds, between products, solves and factorisations of one iteration).
-// Spinning longer keeps a core busy for nothing when no task comes (between steps, or with one thread).
+// hands it the next one between products, solves and factorisations of one iteration, up to a few hundred
+// microseconds apart on a small program). Waking a sleeping thread costs far more on this project's virtual
+// machine than the small tasks themselves: with 0.1 ms of spinning the two-thread substitutions of stored
+// 1,500-disc steps (gcd-solve, 37-46 solves) took 13-22 ms against 9-10 ms on one thread, with 1 ms 4-6 ms
+// (the whole solve 35-45 -> 20-26 ms; the column's steps in the engine with two threads 3-5 % faster; the
+// 26,000-disc step unchanged). Spinning longer keeps a core busy for nothing when no task comes (between
+// steps, or with one thread): at most 1 ms per step here.
 constexpr auto kCallerSpin = std::chrono::microseconds(200);
-constexpr auto kWorkerSpin = std::chrono::microseconds(100);
+constexpr auto kWorkerSpin = std::chrono::microseconds(1000);
 
 // A spinning thread's hint to the core (x86's pause: less power, the other hardware thread of the core runs).
 inline void relax() {
