@@ -169,6 +169,36 @@ TEST(StepDriver, SplitStepReportsTheAppliedSubstepsAndCountsEveryAttempt) {
   EXPECT_DOUBLE_EQ(r.t, 1.0);
 }
 
+// The contact check's re-solve (StepDriver.hpp's solveWithContactCheck) replaces the earlier answer: a first
+// solve ended almost solved (residual 5e-5, 20 iterations), the check added a pair, the re-solve is solved
+// (1e-7, 15 iterations). The step reports the re-solve's status and residual, and the cost of both; the pair
+// is counted. (Before, the step kept the first solve's status, and a re-solved step could be split for it.)
+TEST(StepDriver, AContactCheckResolveReportsItsOwnStatusAndTheCostOfBoth) {
+  StepSettings settings;
+  StepResult result;
+  int round = -1;
+  solveWithContactCheck(
+      settings, result, [] {},
+      [&] {
+        ++round;
+        SolveInfo info;
+        info.status = round == 0 ? SolverStatus::AlmostSolved : SolverStatus::Solved;
+        info.residual = round == 0 ? 5e-5 : 1e-7;
+        info.iterations = round == 0 ? 20 : 15;
+        return info;
+      },
+      [&]() -> const Eigen::VectorXd& {
+        static const Eigen::VectorXd y = Eigen::VectorXd::Zero(3);
+        return y;
+      },
+      [&](int r) { return r == 0 ? 1 : 0; });
+  EXPECT_EQ(round, 1);
+  EXPECT_EQ(result.solve.status, SolverStatus::Solved);
+  EXPECT_DOUBLE_EQ(result.solve.residual, 1e-7);
+  EXPECT_EQ(result.solve.iterations, 35);
+  EXPECT_EQ(result.addedContacts, 1);
+}
+
 // A whole step solved only to the acceptable tolerance (AlmostSolved) is taken again in halves
 // (StepSettings::splitAlmostSolved, StepDriver.hpp's takeStep), on a scripted step: the halves replace it when
 // every one is solved and their worst residual is lower; otherwise the whole step stands, with the attempt's
