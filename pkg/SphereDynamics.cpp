@@ -203,8 +203,9 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
     out.mu = reserve ? sphereContactFriction(scene, pc, s.model) : as.mu[c];
     if (!solved || (blockOf(c) < 0 && !reserve)) continue;
     Vec3 t1, t2;
+    Force f;
     if (!reserve) {
-      const Force f = scaledForce(c);
+      f = scaledForce(c);
       t1 = as.tangent[c][0];
       t2 = as.tangent[c][1];
       out.p = as.forceScale * f.p;
@@ -229,7 +230,6 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
     out.slip = s1 * t1 + s2 * t2;
     out.rolling = roll1 * t1 + roll2 * t2;
     if (reserve) continue;  // open
-    const Force f = scaledForce(c);
     if (!as.previousTangential.empty()) {  // R_t (q - q_prev)
       const int k0 = lcp_.kinStart[as.block[c]];
       if (lcp_.kinStart[as.block[c] + 1] - k0 >= 3)
