@@ -29,6 +29,7 @@
 //            --rolling-resistance ETA (every disc or sphere and wall, docs/formulation.md "Rolling resistance"),
 //            --split-almost-solved L (StepSettings::splitAlmostSolved: levels of halves tried for an AlmostSolved step),
 //            --release-jams R (StepSettings::releaseJams: rounds of softened springs at jammed contacts),
+//            --program-reach R (ContactSettings::programReach: the reserve; at least absoluteReach, 0.5: none),
 //            --dt SECONDS (instead of 0.04 sqrt(h/g), which grows with the box: the same dt at every size
 //            separates the effect of size from that of a longer step),
 //            --export DIR (writes the program of every solve to DIR/bench-N.json, -stepK with --steps, docs/problem-format.md)
@@ -74,6 +75,7 @@ struct Options {
   double rollingResistance = 0.0;
   int splitAlmostSolved = gcd::StepSettings{}.splitAlmostSolved;
   int releaseJams = gcd::StepSettings{}.releaseJams;
+  double programReach = gcd::ContactSettings{}.programReach;
   double dt = 0.0;  ///< seconds; 0: 0.04 sqrt(h/g)
   std::string exportDirectory;
 };
@@ -128,6 +130,8 @@ Options parse(int argc, char** argv) {
       o.splitAlmostSolved = std::atoi(value().c_str());
     } else if (arg == "--release-jams") {
       o.releaseJams = std::atoi(value().c_str());
+    } else if (arg == "--program-reach") {
+      o.programReach = std::atof(value().c_str());
     } else if (arg == "--dimension") {
       o.dimension = std::atoi(value().c_str());
       if (o.dimension != 2 && o.dimension != 3) {
@@ -160,7 +164,7 @@ Options parse(int argc, char** argv) {
       o.exportDirectory = value();
     } else {
       std::fprintf(stderr, "usage: gcd-bench [--particles N] [--triangulation regular|delaunay] [--steps K] "
-                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--load-length-factor K] [--rolling-resistance ETA] [--split-almost-solved L] [--release-jams R] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--centrality-correctors K] [--pair-search auto|triangulation|grid] [--reuse-ordering] [--warm-up] [--threads N]\n");
+                           "[--seed S] [--dilation NU] [--tangential-compliance EPS] [--load-length-factor K] [--rolling-resistance ETA] [--split-almost-solved L] [--release-jams R] [--program-reach R] [--dt SECONDS] [--export DIR] [--dimension 2|3] [--ordering auto|amd|metis|nesdis] [--cholesky auto|multifrontal|cholmod] [--lu supernodal|klu|umfpack] [--centrality-correctors K] [--pair-search auto|triangulation|grid] [--reuse-ordering] [--warm-up] [--threads N]\n");
       std::exit(2);
     }
   }
@@ -225,7 +229,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       "\"dt\": %.6g, \"dilation\": %g, \"tangential_compliance\": %g, \"rolling_resistance\": %g, "
       "\"flow_rule_residual\": %.3e, \"linear_solves\": %d, \"substitution_seconds\": %.6f, "
       "\"iterations\": %d, \"peak_rss_mb\": %.1f, \"kkt_equilibrium\": %s, \"kkt_cone\": %s, "
-      "\"kkt_penetration\": %s, \"kkt_complementarity\": %s, \"substeps\": %d, \"added_contacts\": %d, \"softened_contacts\": %d, \"ordering_kept\": %s, \"pair_search\": \"%s\", "
+      "\"kkt_penetration\": %s, \"kkt_complementarity\": %s, \"substeps\": %d, \"added_contacts\": %d, \"reserve_contacts\": %d, \"reserve_added\": %d, \"softened_contacts\": %d, \"ordering_kept\": %s, \"pair_search\": \"%s\", "
       "\"warm_up\": %s, \"page_faults\": %ld}\n",
       n, opt.dimension, r.activeContacts, r.potentialContacts, r.solve.iterations, r.stepSeconds,
       r.solve.factorizations, perFactor, r.assemblySeconds, gcd::toString(r.solve.status), r.contactSeconds,
@@ -237,7 +241,7 @@ void print(int n, const Options& opt, const Result& r, const Check& kkt, double 
       porosity, prepSeconds, dt, opt.dilation, opt.tangentialCompliance, opt.rollingResistance, r.flowRuleResidual,
       r.solve.solves, r.solve.substitutionSeconds, r.solve.iterations, peakRssMb(), jsonNumber(kkt.equilibrium).c_str(),
       jsonNumber(kkt.cone).c_str(), jsonNumber(kkt.penetration).c_str(), jsonNumber(kkt.complementarity).c_str(),
-      r.substeps, r.addedContacts, r.solve.softenedContacts, r.solve.orderingKept ? "true" : "false",
+      r.substeps, r.addedContacts, r.reserveContacts, r.reserveAdded, r.solve.softenedContacts, r.solve.orderingKept ? "true" : "false",
       gcd::bench::choiceName(gcd::bench::kPairSearches, opt.pairSearch), opt.warmUp ? "true" : "false", pageFaults);
   std::fflush(stdout);
 }
@@ -254,6 +258,7 @@ gcd::StepSettings benchSettings(const Options& opt, double h, const gcd::Vec3& d
   settings.loadLengthFactor = opt.loadLengthFactor;
   settings.splitAlmostSolved = opt.splitAlmostSolved;
   settings.releaseJams = opt.releaseJams;
+  settings.contacts.programReach = opt.programReach;
   settings.solver.ordering = opt.ordering;
   settings.solver.forceFormLu = opt.lu;
   settings.solver.conicCholesky = opt.cholesky;
