@@ -134,6 +134,8 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
   result.nonEdgePairs = finder_.nonEdgePairs();
 
   StepAssembly as;
+  int solveRound = 0;  // the solves of this (sub)step, and whether the last was the force form's
+  bool lastForceForm = false;
   solveWithContactCheck(
       s, result,
       [&] {
@@ -145,8 +147,15 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
       [&] {
         if (export_.active())
           as.forceForm ? writeProblem(export_.nextPath(), lcp_, s.solver) : writeProblem(export_.nextPath(), conic_, s.solver);
-        return as.forceForm ? solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams, last)
-                            : solver_->solve(conic_, conicSolution_);
+        if (as.forceForm) {
+          lastForceForm = true;
+          ++solveRound;
+          return solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams, last);
+        }
+        // A re-solve with pairs appended starts from the last answer (cold again if that fails).
+        const bool warm = solveRound++ > 0 && !lastForceForm;
+        lastForceForm = false;
+        return warm ? solver_->resolve(conic_, conicSolution_) : solver_->solve(conic_, conicSolution_);
       },
       [&]() -> const Eigen::VectorXd& { return solvedUnknowns(as); },
       [&](int round) { return addMissedContacts(scene, as, result, round); });

@@ -127,6 +127,8 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
   result.nonEdgePairs = finder_.nonEdgePairs();
 
   SphereAssembly as;
+  int solveRound = 0;  // the solves of this (sub)step, and whether the last was the force form's
+  bool lastForceForm = false;
   solveWithContactCheck(
       s, result,
       [&] {
@@ -139,8 +141,15 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
         if (export_.active())
           as.forceForm ? writeProblem(export_.nextPath(), lcp_, s.solver)
                        : writeProblem(export_.nextPath(), problem_, s.solver);
-        return as.forceForm ? solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams, last)
-                            : solver_->solve(problem_, solution_);
+        if (as.forceForm) {
+          lastForceForm = true;
+          ++solveRound;
+          return solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams, last);
+        }
+        // A re-solve with pairs appended starts from the last answer (cold again if that fails).
+        const bool warm = solveRound++ > 0 && !lastForceForm;
+        lastForceForm = false;
+        return warm ? solver_->resolve(problem_, solution_) : solver_->solve(problem_, solution_);
       },
       [&]() -> const Eigen::VectorXd& { return unknowns(as); },
       [&](int round) { return addMissedContacts(scene, as, result, round); });

@@ -124,6 +124,17 @@ bool ConicKkt::restingPoint(Eigen::VectorXd& s, Eigen::VectorXd& z) {
   return true;
 }
 
+bool ConicKkt::warmPoint(const Eigen::VectorXd& y, const Eigen::VectorXd& z0, Eigen::VectorXd& s, Eigen::VectorXd& z) {
+  const ConicProblem& pb = *pb_;
+  if (y.size() != y_->size() || z0.size() > pb.rows()) return false;
+  *y_ = y;
+  A_.multiply(*y_, ay_);
+  s = pb.g - ay_;
+  z = -s;  // the appended rows as in the cold start (initialPoint)
+  z.head(z0.size()) = z0;
+  return true;
+}
+
 // y = H^{-1} f (K = H with its static regularisation), refined against the unregularised H.
 double ConicKkt::solveUnconstrained() {
   const ConicProblem& pb = *pb_;

@@ -37,6 +37,7 @@ class ConicKkt final : public KktSystem {
   void initialPoint(Eigen::VectorXd& s, Eigen::VectorXd& z) override;
   bool restingPoint(Eigen::VectorXd& s, Eigen::VectorXd& z) override;
   void useLeastSquaresPoint() override { *y_ = leastSquaresY_; }
+  bool warmPoint(const Eigen::VectorXd& y, const Eigen::VectorXd& z0, Eigen::VectorXd& s, Eigen::VectorXd& z) override;
   double solveUnconstrained() override;
   ResidualNorms residuals(const CompositeCone& cones, const Eigen::VectorXd& s, const Eigen::VectorXd& z,
                           double mu) override;

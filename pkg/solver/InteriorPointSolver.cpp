@@ -93,6 +93,15 @@ SolveInfo InteriorPointSolver::solve(const ConicProblem& pb, ConicSolution& sol)
   return run(*conic_, sol.s, sol.z, info);
 }
 
+SolveInfo InteriorPointSolver::resolve(const ConicProblem& pb, ConicSolution& sol) {
+  warmStartNext(sol.y, sol.z);
+  SolveInfo info = solve(pb, sol);
+  if (info.status == SolverStatus::Solved || info.status == SolverStatus::AlmostSolved) return info;
+  SolveInfo cold = solve(pb, sol);
+  cold.accumulateCost(info);
+  return cold;
+}
+
 SolveInfo InteriorPointSolver::solve(const LcpProblem& pb, LcpSolution& sol) {
   if (!lcp_) lcp_ = std::make_unique<LcpKkt>(settings_);
   lcp_->bind(pb, sol.y, sol.sigma);
@@ -128,7 +137,12 @@ SolveInfo InteriorPointSolver::run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::Ve
     return finish(kkt, s, z, info.residual <= settings_.tolerance ? SolverStatus::Solved : SolverStatus::Unbounded,
                   progress, info);
   }
-  start(kkt, s, z);
+  const bool warm = warm_ && kkt.warmPoint(warmY_, warmZ_, s, z);
+  warm_ = false;
+  if (warm)
+    moveIntoCones(s, z);
+  else
+    start(kkt, s, z);
 
   for (int it = 0;; ++it) {
     const double mu = s.dot(z) / cones_.degree();

@@ -56,6 +56,18 @@ class InteriorPointSolver {
 
   const SolverSettings& settings() const { return settings_; }
 
+  /// The next conic solve starts from these unknowns and the first rows' multipliers, moved into the cones,
+  /// instead of the cold start: a re-solve of the same step with blocks appended (the reserve's pairs, or pairs
+  /// the contact check added). A force-form solve ignores it.
+  void warmStartNext(const Eigen::VectorXd& y, const Eigen::VectorXd& z) {
+    warmY_ = y;
+    warmZ_ = z;
+    warm_ = true;
+  }
+  /// Solves `problem`, `solution`'s program with blocks appended, from `solution` (warmStartNext), and again
+  /// from the cold start if that does not solve it (the cost of both counted).
+  SolveInfo resolve(const ConicProblem& problem, ConicSolution& solution);
+
  private:
   /// What the termination rules remember across iterations.
   struct Progress {
@@ -94,6 +106,8 @@ class InteriorPointSolver {
   Eigen::VectorXd keepD_;   ///< (m)
   Eigen::VectorXd bestS_;   ///< (m) best iterate
   Eigen::VectorXd bestZ_;   ///< (m)
+  Eigen::VectorXd warmY_, warmZ_;  ///< warmStartNext's point
+  bool warm_ = false;
   double startSeconds_ = 0.0;  ///< clock at the start of the current solve
   double startSubstitution_ = 0.0;  ///< the KKT system's substitution seconds at the start of the solve
 };

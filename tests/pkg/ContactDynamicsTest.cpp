@@ -5,6 +5,8 @@
 
 #include "InputError.hpp"
 #include "StepDriver.hpp"
+#include "contact/MissedContacts.hpp"
+#include "solver/InteriorPointSolver.hpp"
 
 #include <gtest/gtest.h>
 
@@ -538,6 +540,62 @@ TEST(ContactDynamics, TheReserveKeepsTheNonAssociatedRuleOnEveryPotentialContact
   }
   EXPECT_GE(withReserve, 3);
   EXPECT_GE(reSolved, 1);
+}
+
+// A re-solve warm-started from the answer of the same program without its last blocks
+// (InteriorPointSolver::warmStartNext), as a step's contact check re-solves with the reserve's violated pairs
+// appended: the opened column's fourth step at dt 0.4 s (three taken with the whole set), the reserve's pairs
+// within 0.1 L of violation by the first answer appended to the program. The warm re-solve reaches the cold
+// re-solve's answer (the QP is strictly convex; to 3.6e-4 L, as close as this column's answers at 1e-9 come)
+// in fewer iterations: 10 against 12 (on the first four steps 11 / 11 / 10 / 12 against 12: it saves at most a
+// few; on the 1,500-disc column at 25 steps a fifth of the associated iterations).
+TEST(ContactDynamics, AWarmStartedResolveReachesTheColdAnswerInFewerIterations) {
+  Scene scene = openedColumn();
+  StepSettings s = packingStep();
+  s.dt = 0.4;
+  s.solver.tolerance = 1e-9;
+  {
+    StepSettings whole = s;
+    whole.contacts.programReach = whole.contacts.absoluteReach;
+    ContactDynamics dyn(whole);
+    for (int k = 0; k < 3; ++k) ContactDynamics::apply(dyn.step(scene), scene);
+  }
+  PotentialContactFinder finder;
+  const ReachInput reach = stepReach(scene, s);
+  std::vector<PotentialContact> program, reserve;
+  finder.find(scene, reach, TriangulationKind::Regular, program);
+  splitReserve(program, reserve, reach, reach.discReach, reach.wallReach, s.contacts.programReach, meanRadius(scene));
+  ASSERT_FALSE(reserve.empty());
+  ConicProblem first, second;
+  LcpProblem lcp;
+  StepAssembly as;
+  assembleStep(scene, s, program, as, first, lcp);
+  ASSERT_FALSE(as.forceForm);
+  InteriorPointSolver solver(s.solver);
+  ConicSolution a, cold, warm;
+  ASSERT_EQ(solver.solve(first, a).status, SolverStatus::Solved);
+  const auto violation = [&](const PotentialContact& pc) {  // as ContactDynamics::addMissedContacts
+    const ContactJacobian J = contactJacobian(scene, pc, as);
+    const std::array<double, 6> d = contactDisplacements(pc, as, a.y);
+    double closing = J.cN, slip = J.cT;
+    for (int k = 0; k < J.ndofs; ++k) {
+      closing += J.BN[k] * d[k];
+      slip += J.BT[k] * d[k];
+    }
+    return contactFriction(scene, pc, s.model) * std::abs(slip) - (pc.gap - closing);
+  };
+  const double L = as.lengthScale;
+  const int added = appendViolatedReserve(program, reserve, 1e-7 * L, kReserveMargin * L, true, false, violation);
+  ASSERT_GT(added, 0);
+  assembleStep(scene, s, program, as, second, lcp);
+  const SolveInfo c = solver.solve(second, cold);
+  solver.warmStartNext(a.y, a.z);
+  const SolveInfo w = solver.solve(second, warm);
+  ASSERT_EQ(c.status, SolverStatus::Solved);
+  ASSERT_EQ(w.status, SolverStatus::Solved);
+  EXPECT_LT((warm.y - cold.y).lpNorm<Eigen::Infinity>(), 1e-3);
+  EXPECT_GT((a.y - cold.y).lpNorm<Eigen::Infinity>(), 3e-3);  // the appended blocks matter (4.2e-3)
+  EXPECT_LT(w.iterations, c.iterations);
 }
 
 }  // namespace
