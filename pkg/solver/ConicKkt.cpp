@@ -130,7 +130,9 @@ bool ConicKkt::warmPoint(const Eigen::VectorXd& y, const Eigen::VectorXd& z0, Ei
   *y_ = y;
   A_.multiply(*y_, ay_);
   s = pb.g - ay_;
-  z = -s;  // the appended rows as in the cold start (initialPoint)
+  // The appended rows: a violated one's multiplier its violation (as the cold start's z = -s), the others none
+  // (z = -s there, the common shift into the cones would move every row by their largest gap).
+  z = (-s).cwiseMax(0.0);
   z.head(z0.size()) = z0;
   return true;
 }

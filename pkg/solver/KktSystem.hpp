@@ -85,8 +85,8 @@ class KktSystem {
   /// unknowns to initialPoint()'s.
   virtual bool restingPoint(Eigen::VectorXd& /*s*/, Eigen::VectorXd& /*z*/) { return false; }
   /// A warm start for a re-solve of the same program with blocks appended: the unknowns set to `y`, s = g - A y,
-  /// z the first rows' multipliers `z0` and, beyond them, -s as in the cold start (the loop then moves both
-  /// into the cones). False (nothing changed) when the sizes do not fit or the system has none (the force
+  /// z the first rows' multipliers `z0` and, beyond them, max(-s, 0) (the loop then moves both into the
+  /// cones). False (nothing changed) when the sizes do not fit or the system has none (the force
   /// form: its warm re-solves were measured to fail where the cold ones did not).
   virtual bool warmPoint(const Eigen::VectorXd& /*y*/, const Eigen::VectorXd& /*z0*/, Eigen::VectorXd& /*s*/,
                          Eigen::VectorXd& /*z*/) {

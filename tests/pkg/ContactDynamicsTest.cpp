@@ -546,9 +546,9 @@ TEST(ContactDynamics, TheReserveKeepsTheNonAssociatedRuleOnEveryPotentialContact
 // (InteriorPointSolver::warmStartNext), as a step's contact check re-solves with the reserve's violated pairs
 // appended: the opened column's fourth step at dt 0.4 s (three taken with the whole set), the reserve's pairs
 // within 0.1 L of violation by the first answer appended to the program. The warm re-solve reaches the cold
-// re-solve's answer (the QP is strictly convex; to 3.6e-4 L, as close as this column's answers at 1e-9 come)
-// in fewer iterations: 10 against 12 (on the first four steps 11 / 11 / 10 / 12 against 12: it saves at most a
-// few; on the 1,500-disc column at 25 steps a fifth of the associated iterations).
+// re-solve's answer (the QP is strictly convex; to 9e-5 L, as close as this column's answers at 1e-9 come) in
+// far fewer iterations: 5 against 12 (on the first four steps 9 / 9 / 7 / 5 against 11 / 12 / 12 / 12; with
+// the appended rows' multipliers as in the cold start, z = -s, 11 / 11 / 10 / 12).
 TEST(ContactDynamics, AWarmStartedResolveReachesTheColdAnswerInFewerIterations) {
   Scene scene = openedColumn();
   StepSettings s = packingStep();
@@ -595,7 +595,7 @@ TEST(ContactDynamics, AWarmStartedResolveReachesTheColdAnswerInFewerIterations) 
   ASSERT_EQ(w.status, SolverStatus::Solved);
   EXPECT_LT((warm.y - cold.y).lpNorm<Eigen::Infinity>(), 1e-3);
   EXPECT_GT((a.y - cold.y).lpNorm<Eigen::Infinity>(), 3e-3);  // the appended blocks matter (4.2e-3)
-  EXPECT_LT(w.iterations, c.iterations);
+  EXPECT_LE(w.iterations + 4, c.iterations);
 }
 
 }  // namespace
