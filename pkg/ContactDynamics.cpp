@@ -12,6 +12,7 @@
 #include "util/Clock.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <stdexcept>
 
 namespace gcd {
@@ -49,22 +50,7 @@ int ContactDynamics::addMissedContacts(const Scene& scene, const StepAssembly& a
   int added = 0;
   if (!reserve_.empty()) {
     const Eigen::VectorXd& y = solvedUnknowns(as);
-    const auto moves = [&](int disc) {
-      return as.unknown[disc][0] >= 0 || as.unknown[disc][1] >= 0 || as.unknown[disc][2] >= 0;
-    };
-    const auto violation = [&](const PotentialContact& pc) {
-      if (!moves(pc.i) && (pc.wall >= 0 ? as.wallUnknown[pc.wall] < 0 : !moves(pc.j))) return -1.0;
-      const ContactJacobian J = contactJacobian(scene, pc, as);
-      const std::array<double, 6> d = contactDisplacements(pc, as, y);
-      double closing = J.cN, slip = J.cT;
-      for (int k = 0; k < J.ndofs; ++k) {
-        closing += J.BN[k] * d[k];
-        slip += J.BT[k] * d[k];
-      }
-      const double mu = contactFriction(scene, pc, s.model);
-      const double nu = as.forceForm && s.dilation >= 0 ? std::min(s.dilation, mu) : mu;
-      return nu * std::abs(slip) - (pc.gap - closing);
-    };
+    const auto violation = [&](const PotentialContact& pc) { return zeroForceViolation(scene, s, pc, as, y); };
     // The last round that may add takes the whole reserve if any of it is still violated.
     const int moved = appendViolatedReserve(contacts_, reserve_, s.contacts.verifyOverlap * L, kReserveMargin * L, add,
                                             round + 1 == s.contacts.verifyRounds, violation);
@@ -134,8 +120,7 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
   result.nonEdgePairs = finder_.nonEdgePairs();
 
   StepAssembly as;
-  int solveRound = 0;  // the solves of this (sub)step, and whether the last was the force form's
-  bool lastForceForm = false;
+  bool conicAnswer = false;  // the last solve of this (sub)step was a conic one: a conic re-solve starts from it
   solveWithContactCheck(
       s, result,
       [&] {
@@ -147,14 +132,9 @@ StepResult ContactDynamics::stepOnce(const Scene& scene, bool last) {
       [&] {
         if (export_.active())
           as.forceForm ? writeProblem(export_.nextPath(), lcp_, s.solver) : writeProblem(export_.nextPath(), conic_, s.solver);
-        if (as.forceForm) {
-          lastForceForm = true;
-          ++solveRound;
-          return solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams, last);
-        }
+        const bool warm = std::exchange(conicAnswer, !as.forceForm);
+        if (as.forceForm) return solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams, last);
         // A re-solve with pairs appended starts from the last answer (cold again if that fails).
-        const bool warm = solveRound++ > 0 && !lastForceForm;
-        lastForceForm = false;
         return warm ? solver_->resolve(conic_, conicSolution_) : solver_->solve(conic_, conicSolution_);
       },
       [&]() -> const Eigen::VectorXd& { return solvedUnknowns(as); },

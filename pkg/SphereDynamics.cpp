@@ -10,6 +10,7 @@
 #include "solver/ProblemIO.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <stdexcept>
 
@@ -39,27 +40,7 @@ int SphereDynamics::addMissedContacts(const SphereScene& scene, const SphereAsse
   int added = 0;
   if (!reserve_.empty()) {
     const Eigen::VectorXd& y = unknowns(as);
-    const auto moves = [&](int sphere) {
-      for (int k = 0; k < 6; ++k)
-        if (as.unknown[sphere][k] >= 0) return true;
-      return false;
-    };
-    const auto violation = [&](const SphereContact& pc) {
-      if (!moves(pc.i) && (pc.wall >= 0 ? as.wallUnknown[pc.wall] < 0 : !moves(pc.j))) return -1.0;
-      Vec3 t1, t2;
-      tangentBasis(pc.normal, t1, t2);
-      const SphereJacobian J = sphereJacobian(scene, pc, as, t1, t2);
-      const std::array<double, 12> d = sphereContactDisplacements(pc, as, y);
-      double closing = J.cN, s1 = J.cT1, s2 = J.cT2;
-      for (int k = 0; k < J.ndofs; ++k) {
-        closing += J.BN[k] * d[k];
-        s1 += J.BT1[k] * d[k];
-        s2 += J.BT2[k] * d[k];
-      }
-      const double mu = sphereContactFriction(scene, pc, s.model);
-      const double nu = as.forceForm && s.dilation >= 0 ? std::min(s.dilation, mu) : mu;
-      return nu * std::hypot(s1, s2) - (pc.gap - closing);
-    };
+    const auto violation = [&](const SphereContact& pc) { return sphereZeroForceViolation(scene, s, pc, as, y); };
     // The last round that may add takes the whole reserve if any of it is still violated.
     const int moved = appendViolatedReserve(contacts_, reserve_, s.contacts.verifyOverlap * L, kReserveMargin * L, add,
                                             round + 1 == s.contacts.verifyRounds, violation);
@@ -127,8 +108,7 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
   result.nonEdgePairs = finder_.nonEdgePairs();
 
   SphereAssembly as;
-  int solveRound = 0;  // the solves of this (sub)step, and whether the last was the force form's
-  bool lastForceForm = false;
+  bool conicAnswer = false;  // the last solve of this (sub)step was a conic one: a conic re-solve starts from it
   solveWithContactCheck(
       s, result,
       [&] {
@@ -141,14 +121,9 @@ SphereStepResult SphereDynamics::stepOnce(const SphereScene& scene, bool last) {
         if (export_.active())
           as.forceForm ? writeProblem(export_.nextPath(), lcp_, s.solver)
                        : writeProblem(export_.nextPath(), problem_, s.solver);
-        if (as.forceForm) {
-          lastForceForm = true;
-          ++solveRound;
-          return solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams, last);
-        }
+        const bool warm = std::exchange(conicAnswer, !as.forceForm);
+        if (as.forceForm) return solveReleasingJams(*solver_, lcp_, as.springOffset, lcpSolution_, s.releaseJams, last);
         // A re-solve with pairs appended starts from the last answer (cold again if that fails).
-        const bool warm = solveRound++ > 0 && !lastForceForm;
-        lastForceForm = false;
         return warm ? solver_->resolve(problem_, solution_) : solver_->solve(problem_, solution_);
       },
       [&]() -> const Eigen::VectorXd& { return unknowns(as); },

@@ -395,4 +395,27 @@ std::array<double, 12> sphereContactDisplacements(const SphereContact& c, const 
   return d;
 }
 
+double sphereZeroForceViolation(const SphereScene& scene, const StepSettings& s, const SphereContact& pc,
+                                const SphereAssembly& as, const Eigen::VectorXd& y) {
+  const auto moves = [&](int sphere) {
+    for (int k = 0; k < 6; ++k)
+      if (as.unknown[sphere][k] >= 0) return true;
+    return false;
+  };
+  if (!moves(pc.i) && (pc.wall >= 0 ? as.wallUnknown[pc.wall] < 0 : !moves(pc.j))) return -1.0;
+  Vec3 t1, t2;
+  tangentBasis(pc.normal, t1, t2);
+  const SphereJacobian J = sphereJacobian(scene, pc, as, t1, t2);
+  const std::array<double, 12> d = sphereContactDisplacements(pc, as, y);
+  double closing = J.cN, s1 = J.cT1, s2 = J.cT2;
+  for (int k = 0; k < J.ndofs; ++k) {
+    closing += J.BN[k] * d[k];
+    s1 += J.BT1[k] * d[k];
+    s2 += J.BT2[k] * d[k];
+  }
+  const double mu = sphereContactFriction(scene, pc, s.model);
+  const double nu = as.forceForm && s.dilation >= 0 ? std::min(s.dilation, mu) : mu;
+  return nu * std::hypot(s1, s2) - (pc.gap - closing);
+}
+
 }  // namespace gcd

@@ -117,6 +117,10 @@ Vec3 planeDisplacement(const SphereScene& scene, const SphereAssembly& assembly,
 std::array<double, 12> sphereContactDisplacements(const SphereContact& c, const SphereAssembly& assembly,
                                                   const Eigen::VectorXd& y);
 
+/// zeroForceViolation (StepAssembler.hpp) of a sphere pair: nu |slip| minus its linearised gap after the step.
+double sphereZeroForceViolation(const SphereScene& scene, const StepSettings& settings, const SphereContact& c,
+                                const SphereAssembly& assembly, const Eigen::VectorXd& y);
+
 /// The units of a 3D step's program, as stepUnits in 2D (a platen's force spread over n^(2/3) contacts).
 StepUnits sphereStepUnits(const SphereScene& scene, const StepSettings& settings);
 

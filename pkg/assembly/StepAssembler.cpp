@@ -336,6 +336,24 @@ std::array<double, 6> contactDisplacements(const PotentialContact& c, const Step
   return d;
 }
 
+double zeroForceViolation(const Scene& scene, const StepSettings& s, const PotentialContact& pc, const StepAssembly& as,
+                          const Eigen::VectorXd& y) {
+  const auto moves = [&](int disc) {
+    return as.unknown[disc][0] >= 0 || as.unknown[disc][1] >= 0 || as.unknown[disc][2] >= 0;
+  };
+  if (!moves(pc.i) && (pc.wall >= 0 ? as.wallUnknown[pc.wall] < 0 : !moves(pc.j))) return -1.0;
+  const ContactJacobian J = contactJacobian(scene, pc, as);
+  const std::array<double, 6> d = contactDisplacements(pc, as, y);
+  double closing = J.cN, slip = J.cT;
+  for (int k = 0; k < J.ndofs; ++k) {
+    closing += J.BN[k] * d[k];
+    slip += J.BT[k] * d[k];
+  }
+  const double mu = contactFriction(scene, pc, s.model);
+  const double nu = as.forceForm && s.dilation >= 0 ? std::min(s.dilation, mu) : mu;
+  return nu * std::abs(slip) - (pc.gap - closing);
+}
+
 std::array<double, 3> discDisplacement(const StepAssembly& as, int i, const Eigen::VectorXd& y) {
   std::array<double, 3> d = as.prescribed[i];
   for (int k = 0; k < 3; ++k) {

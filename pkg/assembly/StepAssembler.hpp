@@ -131,6 +131,13 @@ Vec2 wallDisplacement(const Scene& scene, const StepAssembly& assembly, int w, c
 std::array<double, 6> contactDisplacements(const PotentialContact& c, const StepAssembly& assembly,
                                            const Eigen::VectorXd& y);
 
+/// How far pair c's linearised gap after the step (eq. 8, for the scaled solution y) falls short of what a pair
+/// carrying no force must keep, nu |slip| (nu = min(dilation, mu) in the force form, mu otherwise): > 0 when the
+/// answer violates a constraint of c that the program left out (the reserve, ContactSettings::programReach);
+/// -1 for a pair between bodies the program does not move.
+double zeroForceViolation(const Scene& scene, const StepSettings& settings, const PotentialContact& c,
+                          const StepAssembly& assembly, const Eigen::VectorXd& y);
+
 /// The units of a step's program (StepUnits, contact/GrainGeometry.hpp).
 StepUnits stepUnits(const Scene& scene, const StepSettings& settings);
 

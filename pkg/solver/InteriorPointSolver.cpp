@@ -84,22 +84,25 @@ InteriorPointSolver::InteriorPointSolver(const SolverSettings& settings) : setti
   validate(settings_);
 }
 
-SolveInfo InteriorPointSolver::solve(const ConicProblem& pb, ConicSolution& sol) {
+SolveInfo InteriorPointSolver::solve(const ConicProblem& pb, ConicSolution& sol) { return solveConic(pb, sol, false); }
+
+SolveInfo InteriorPointSolver::resolve(const ConicProblem& pb, ConicSolution& sol) {
+  warmY_ = sol.y;
+  warmZ_ = sol.z;
+  SolveInfo info = solveConic(pb, sol, true);
+  if (info.status == SolverStatus::Solved || info.status == SolverStatus::AlmostSolved) return info;
+  SolveInfo cold = solveConic(pb, sol, false);
+  cold.accumulateCost(info);
+  return cold;
+}
+
+SolveInfo InteriorPointSolver::solveConic(const ConicProblem& pb, ConicSolution& sol, bool warm) {
   if (!conic_) conic_ = std::make_unique<ConicKkt>(settings_);
   conic_->bind(pb, sol.y);
   SolveInfo info;
   info.rows = pb.rows();
   info.unknowns = pb.n;
-  return run(*conic_, sol.s, sol.z, info);
-}
-
-SolveInfo InteriorPointSolver::resolve(const ConicProblem& pb, ConicSolution& sol) {
-  warmStartNext(sol.y, sol.z);
-  SolveInfo info = solve(pb, sol);
-  if (info.status == SolverStatus::Solved || info.status == SolverStatus::AlmostSolved) return info;
-  SolveInfo cold = solve(pb, sol);
-  cold.accumulateCost(info);
-  return cold;
+  return run(*conic_, sol.s, sol.z, info, warm);
 }
 
 SolveInfo InteriorPointSolver::solve(const LcpProblem& pb, LcpSolution& sol) {
@@ -112,7 +115,7 @@ SolveInfo InteriorPointSolver::solve(const LcpProblem& pb, LcpSolution& sol) {
 }
 
 // The algorithm. (s, z) are the complementarity pairs of the KKT system's rows.
-SolveInfo InteriorPointSolver::run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::VectorXd& z, SolveInfo info) {
+SolveInfo InteriorPointSolver::run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::VectorXd& z, SolveInfo info, bool warm) {
   startSeconds_ = now();
   startSubstitution_ = kkt.substitutionSeconds();
   const int m = kkt.rows();
@@ -137,9 +140,7 @@ SolveInfo InteriorPointSolver::run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::Ve
     return finish(kkt, s, z, info.residual <= settings_.tolerance ? SolverStatus::Solved : SolverStatus::Unbounded,
                   progress, info);
   }
-  const bool warm = warm_ && kkt.warmPoint(warmY_, warmZ_, s, z);
-  warm_ = false;
-  if (warm)
+  if (warm && kkt.warmPoint(warmY_, warmZ_, s, z))
     moveIntoCones(s, z);
   else
     start(kkt, s, z);

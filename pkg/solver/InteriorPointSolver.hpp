@@ -56,16 +56,10 @@ class InteriorPointSolver {
 
   const SolverSettings& settings() const { return settings_; }
 
-  /// The next conic solve starts from these unknowns and the first rows' multipliers, moved into the cones,
-  /// instead of the cold start: a re-solve of the same step with blocks appended (the reserve's pairs, or pairs
-  /// the contact check added). A force-form solve ignores it.
-  void warmStartNext(const Eigen::VectorXd& y, const Eigen::VectorXd& z) {
-    warmY_ = y;
-    warmZ_ = z;
-    warm_ = true;
-  }
-  /// Solves `problem`, `solution`'s program with blocks appended, from `solution` (warmStartNext), and again
-  /// from the cold start if that does not solve it (the cost of both counted).
+  /// Solves `problem`, `solution`'s program with blocks appended (a step's re-solve with the reserve's pairs, or
+  /// pairs the contact check added), from `solution`'s unknowns and multipliers moved into the cones
+  /// (KktSystem::warmPoint) instead of the cold start, and again from the cold start if that does not solve it
+  /// (the cost of both counted).
   SolveInfo resolve(const ConicProblem& problem, ConicSolution& solution);
 
  private:
@@ -78,7 +72,9 @@ class InteriorPointSolver {
     int shortSteps = 0;        ///< consecutive steps shorter than kStallStep
   };
 
-  SolveInfo run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::VectorXd& z, SolveInfo info);
+  SolveInfo solveConic(const ConicProblem& problem, ConicSolution& solution, bool warm);
+  /// `warm`: from warmY_, warmZ_ (resolve) rather than the cold start.
+  SolveInfo run(KktSystem& kkt, Eigen::VectorXd& s, Eigen::VectorXd& z, SolveInfo info, bool warm = false);
   bool factor(KktSystem& kkt, const Eigen::VectorXd* s, const Eigen::VectorXd* z, SolveInfo& info);
   void start(KktSystem& kkt, Eigen::VectorXd& s, Eigen::VectorXd& z);
   void moveIntoCones(Eigen::VectorXd& s, Eigen::VectorXd& z) const;
@@ -106,8 +102,7 @@ class InteriorPointSolver {
   Eigen::VectorXd keepD_;   ///< (m)
   Eigen::VectorXd bestS_;   ///< (m) best iterate
   Eigen::VectorXd bestZ_;   ///< (m)
-  Eigen::VectorXd warmY_, warmZ_;  ///< warmStartNext's point
-  bool warm_ = false;
+  Eigen::VectorXd warmY_, warmZ_;  ///< resolve's starting point (copies: the solve overwrites the solution)
   double startSeconds_ = 0.0;  ///< clock at the start of the current solve
   double startSubstitution_ = 0.0;  ///< the KKT system's substitution seconds at the start of the solve
 };

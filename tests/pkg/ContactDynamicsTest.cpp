@@ -543,7 +543,7 @@ TEST(ContactDynamics, TheReserveKeepsTheNonAssociatedRuleOnEveryPotentialContact
 }
 
 // A re-solve warm-started from the answer of the same program without its last blocks
-// (InteriorPointSolver::warmStartNext), as a step's contact check re-solves with the reserve's violated pairs
+// (InteriorPointSolver::resolve), as a step's contact check re-solves with the reserve's violated pairs
 // appended: the opened column's fourth step at dt 0.4 s (three taken with the whole set), the reserve's pairs
 // within 0.1 L of violation by the first answer appended to the program. The warm re-solve reaches the cold
 // re-solve's answer (the QP is strictly convex; to 9e-5 L, as close as this column's answers at 1e-9 come) in
@@ -574,23 +574,14 @@ TEST(ContactDynamics, AWarmStartedResolveReachesTheColdAnswerInFewerIterations) 
   InteriorPointSolver solver(s.solver);
   ConicSolution a, cold, warm;
   ASSERT_EQ(solver.solve(first, a).status, SolverStatus::Solved);
-  const auto violation = [&](const PotentialContact& pc) {  // as ContactDynamics::addMissedContacts
-    const ContactJacobian J = contactJacobian(scene, pc, as);
-    const std::array<double, 6> d = contactDisplacements(pc, as, a.y);
-    double closing = J.cN, slip = J.cT;
-    for (int k = 0; k < J.ndofs; ++k) {
-      closing += J.BN[k] * d[k];
-      slip += J.BT[k] * d[k];
-    }
-    return contactFriction(scene, pc, s.model) * std::abs(slip) - (pc.gap - closing);
-  };
+  const auto violation = [&](const PotentialContact& pc) { return zeroForceViolation(scene, s, pc, as, a.y); };
   const double L = as.lengthScale;
   const int added = appendViolatedReserve(program, reserve, 1e-7 * L, kReserveMargin * L, true, false, violation);
   ASSERT_GT(added, 0);
   assembleStep(scene, s, program, as, second, lcp);
   const SolveInfo c = solver.solve(second, cold);
-  solver.warmStartNext(a.y, a.z);
-  const SolveInfo w = solver.solve(second, warm);
+  warm = a;
+  const SolveInfo w = solver.resolve(second, warm);
   ASSERT_EQ(c.status, SolverStatus::Solved);
   ASSERT_EQ(w.status, SolverStatus::Solved);
   EXPECT_LT((warm.y - cold.y).lpNorm<Eigen::Infinity>(), 1e-3);
