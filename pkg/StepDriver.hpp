@@ -46,13 +46,9 @@ void solveWithContactCheck(const StepSettings& s, Result& result, Assemble assem
     assemble();
     result.assemblySeconds += secondsSince(ta);
     const SolveInfo info = solve();
-    if (round > 0) {  // a re-solve with the contacts the check added: its answer replaces the earlier one's
-      const SolveInfo earlier = result.solve;
-      result.solve = info;
-      result.solve.accumulateCost(earlier);
-    } else {
-      result.solve = info;
-    }
+    const SolveInfo earlier = result.solve;
+    result.solve = info;  // a re-solve with the contacts the check added: its answer replaces the earlier one
+    if (round > 0) result.solve.accumulateCost(earlier);  // and the earlier solves' cost is counted
     const auto& y = unknowns();
     if (s.mode == StepMode::Static && result.solved() && y.size() > 0 && y.template lpNorm<Eigen::Infinity>() > s.mechanismBound)
       result.solve.status = SolverStatus::Unbounded;
