@@ -16,12 +16,22 @@ constexpr double kCertificate = 1e-6;
 // The conic programs' Cholesky (SolverSettings::conicCholesky). Measured per factorisation on gcd-bench's
 // settled deposits (--cholesky, one session, the same iterations), multifrontal / CHOLMOD: 1,000 discs 1.0 /
 // 1.8 ms, 4,000 4.1 / 7.3 ms, 16,000 27 / 38 ms, 26,000 53 / 70 ms, 64,000 0.21 / 0.25 s, 100,000 0.46 /
-// 0.54 s; 3D 1,000 spheres 12.6 / 13.0 ms, 5,000 0.244 / 0.239 s, 20,000 4.2 / 3.4 s (and 1.47 / 1.10 GB):
-// dense 2D fronts favour one dsyrk per panel, CHOLMOD's left-looking updates the large 3D supernodes.
-std::unique_ptr<LinearSolver> makeConicCholesky(const SolverSettings& settings, bool cones) {
+// 0.54 s: dense 2D fronts favour one dsyrk per panel. In 3D the fronts are large, and CHOLMOD's left-looking
+// updates win once they are: the multifrontal factorisation runs on two threads (below the top separators)
+// and CHOLMOD on one, and the whole associated step (a 3D column at dt-bar 0.04, the two engines in lockstep
+// from the same states, the same iterations) took, multifrontal over CHOLMOD, 891 spheres (5,346 unknowns)
+// 0.77 on one thread and 0.67 on two, 2,907 spheres (17,442) 1.12 and 0.86; gcd-bench's settled deposits
+// 5,000 spheres (30,000) 1.05 and 0.81, 20,000 spheres (120,000) 1.31 and 1.03 (1.37 against 1.15 GB).
+// Hence CHOLMOD for programs with second-order cones from kCholmodFrom[threads - 1] unknowns on.
+constexpr int kCholmodFrom[2] = {12000, 60000};
+
+bool takesCholmod(const SolverSettings& settings, bool cones, int unknowns) {
+  if (settings.conicCholesky != ConicCholesky::Auto) return settings.conicCholesky == ConicCholesky::Cholmod;
+  return cones && unknowns >= kCholmodFrom[factorisationThreads(settings.threads) - 1];
+}
+
+std::unique_ptr<LinearSolver> makeConicCholesky(const SolverSettings& settings, bool cholmod) {
   if (settings.dense) return makeDenseSolver();
-  const bool cholmod = settings.conicCholesky == ConicCholesky::Cholmod ||
-                       (settings.conicCholesky == ConicCholesky::Auto && cones);
   return cholmod ? makeCholmodSolver(settings.ordering, settings.reuseOrdering)
                  : makeMultifrontalCholeskySolver(settings.ordering, factorisationThreads(settings.threads),
                                                   settings.reuseOrdering);
@@ -34,13 +44,13 @@ bool hasSecondOrderCones(const ConicProblem& problem) {
 }  // namespace
 
 ConicKkt::ConicKkt(const SolverSettings& settings)
-    : settings_(settings), linear_(makeConicCholesky(settings, false)) {}
+    : settings_(settings), cholmod_(takesCholmod(settings, false, 0)), linear_(makeConicCholesky(settings, cholmod_)) {}
 
 void ConicKkt::bind(const ConicProblem& problem, Eigen::VectorXd& y) {
-  const bool cones = hasSecondOrderCones(problem);
-  if (settings_.conicCholesky == ConicCholesky::Auto && !settings_.dense && cones != cones_) {
-    linear_ = makeConicCholesky(settings_, cones);
-    cones_ = cones;
+  const bool cholmod = takesCholmod(settings_, hasSecondOrderCones(problem), problem.n);
+  if (!settings_.dense && cholmod != cholmod_) {
+    linear_ = makeConicCholesky(settings_, cholmod);
+    cholmod_ = cholmod;
     K_ = ReducedMatrix();  // the new solver has no symbolic analysis yet
   }
   pb_ = &problem;

@@ -70,8 +70,8 @@ class ConicKkt final : public KktSystem {
                     Eigen::VectorXd& dy, Eigen::VectorXd& dz, Eigen::VectorXd& ady);
 
   SolverSettings settings_;
+  bool cholmod_ = false;  ///< linear_ is CHOLMOD's Cholesky (ConicCholesky::Auto: 3D from a size on, ConicKkt.cpp)
   std::unique_ptr<LinearSolver> linear_;
-  bool cones_ = false;  ///< linear_ was chosen for a program with second-order cones (ConicCholesky::Auto)
   ReducedMatrix K_;
   BlockProducts A_;  ///< products with pb.A, on the factorisations' threads
   const ConicProblem* pb_ = nullptr;
