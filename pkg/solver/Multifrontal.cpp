@@ -246,7 +246,7 @@ class Multifrontal final : public LinearSolver {
     }
     cholmod_sparse a = cholmod_settings::patternView(n_, colPtr.data(), rowIdx.data(), rowIdx.size(), 1);
     common_.supernodal = CHOLMOD_SUPERNODAL;
-    cholmod_settings::amalgamate(common_);  // CholmodSolver's
+    cholmod_settings::amalgamateFronts(common_);
     // The supervariables' graph analysed and expanded (a third of the nodes, a ninth of the entries in 2D),
     // unless an ordering is kept from the last pattern (reuseOrdering) or no columns merge: then the columns
     // themselves.
