@@ -16,18 +16,21 @@ constexpr double kCertificate = 1e-6;
 // The conic programs' Cholesky (SolverSettings::conicCholesky). Measured per factorisation on gcd-bench's
 // settled deposits (--cholesky, one session, the same iterations), multifrontal / CHOLMOD: 1,000 discs 1.0 /
 // 1.8 ms, 4,000 4.1 / 7.3 ms, 16,000 27 / 38 ms, 26,000 53 / 70 ms, 64,000 0.21 / 0.25 s, 100,000 0.46 /
-// 0.54 s: dense 2D fronts favour one dsyrk per panel. In 3D the fronts are large, and CHOLMOD's left-looking
-// updates win once they are: the multifrontal factorisation runs on two threads (below the top separators)
-// and CHOLMOD on one, and the whole associated step (a 3D column at dt-bar 0.04, the two engines in lockstep
-// from the same states, the same iterations) took, multifrontal over CHOLMOD, 891 spheres (5,346 unknowns)
-// 0.77 on one thread and 0.67 on two, 2,907 spheres (17,442) 1.12 and 0.86; gcd-bench's settled deposits
-// 5,000 spheres (30,000) 1.05 and 0.81, 20,000 spheres (120,000) 1.31 and 1.03 (1.37 against 1.15 GB).
-// Hence CHOLMOD for programs with second-order cones from kCholmodFrom[threads - 1] unknowns on.
-constexpr int kCholmodFrom[2] = {12000, 60000};
+// 0.54 s: dense 2D fronts favour one dsyrk per panel. In 3D the fronts are large; the multifrontal
+// factorisation runs on two threads (below the top separators) where CHOLMOD stays on one, and with its
+// amalgamation allowing a quarter of CHOLMOD's explicit zeros (cholmod_settings::kFrontZeros) a whole
+// associated step took, multifrontal over CHOLMOD, the same iterations: a 2,907-sphere column step at dt-bar
+// 0.04 (17,442 unknowns) 0.94 on one thread; gcd-bench's settled deposits of 1,000 spheres 0.60, 5,000
+// spheres (30,000 unknowns) 0.74, 20,000 spheres (120,000) 0.87 on one thread and 0.73 on two, with 1.27 /
+// 1.54 GB against 1.11 / 1.14 GB (the update matrices of large fronts, which CHOLMOD's left-looking updates
+// never form). (With the columns' amalgamation, before: 1,000 spheres 0.68 / 0.58, 2,907 1.12 / 0.86, 5,000
+// 1.05 / 0.81, 20,000 1.31 / 1.03.) Hence the multifrontal one for every program but the largest 3D ones,
+// not measured, whose memory it would add to: CHOLMOD from kCholmodFrom unknowns on (25,000 spheres).
+constexpr int kCholmodFrom = 150000;
 
 bool takesCholmod(const SolverSettings& settings, bool cones, int unknowns) {
   if (settings.conicCholesky != ConicCholesky::Auto) return settings.conicCholesky == ConicCholesky::Cholmod;
-  return cones && unknowns >= kCholmodFrom[factorisationThreads(settings.threads) - 1];
+  return cones && unknowns >= kCholmodFrom;
 }
 
 std::unique_ptr<LinearSolver> makeConicCholesky(const SolverSettings& settings, bool cholmod) {
