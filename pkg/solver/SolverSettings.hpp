@@ -14,7 +14,7 @@ enum class Ordering {
 
 /// The sparse Cholesky factorisation of the conic programs' reduced matrix (ConicKkt).
 enum class ConicCholesky {
-  Auto,          ///< Multifrontal for programs of orthant rows only (2D), Cholmod with second-order cones (3D)
+  Auto,          ///< Multifrontal, but Cholmod for programs with second-order cones (3D) of 150,000 unknowns or more
   Multifrontal,  ///< gcd's multifrontal supernodal Cholesky on CHOLMOD's analysis (the ordering above)
   Cholmod,       ///< SuiteSparse CHOLMOD's own numeric factorisation
 };
