@@ -29,21 +29,6 @@ inline void amalgamate(cholmod_common& c) {
   c.zrelax[2] = 0.1;
 }
 
-/// gcd's multifrontal factorisations (Multifrontal.cpp) allow this fraction of those explicit zeros (zrelax):
-/// their fresh analyses amalgamate the supervariables' graph (SupervariableOrdering::analyseCompressed),
-/// where the columns' thresholds let whole rows of zeros of each supervariable in, and the factor carried
-/// 25-45 % more entries than it needs. With a quarter, gcd-solve on stored steps (one thread, alternated,
-/// two passes), before / after: 1,500 discs 24.4 / 23.3 ms, 4,000 discs 96 / 90 ms, 26,000 discs 2.35 / 2.18 s,
-/// the 1,500-disc Coulomb step (the LU) 53.7 / 49.5 ms, 3D 1,000 spheres 0.187 / 0.168 s, a 3D Coulomb column
-/// step of 2,907 spheres (the LU) 7.54 / 6.91 s, an associated one 2.26 / 2.26 s; 100,000 discs (two threads)
-/// 15.2-15.6 / 15.1-15.2 s with 45.4M / 37.4M entries in the factor; the same iterations. No explicit zeros
-/// at all: the same within ±4 %.
-constexpr double kFrontZeros = 0.25;
-
-inline void amalgamateFronts(cholmod_common& c) {
-  amalgamate(c);
-  for (double& z : c.zrelax) z *= kFrontZeros;
-}
 
 /// A CHOLMOD view of the pattern of an n x n matrix in packed compressed columns with sorted int row indices:
 /// stype 1 when it is the upper triangle of a symmetric matrix, -1 the lower one, 0 unsymmetric. CHOLMOD

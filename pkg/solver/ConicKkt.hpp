@@ -70,7 +70,7 @@ class ConicKkt final : public KktSystem {
                     Eigen::VectorXd& dy, Eigen::VectorXd& dz, Eigen::VectorXd& ady);
 
   SolverSettings settings_;
-  bool cholmod_ = false;  ///< linear_ is CHOLMOD's Cholesky (ConicCholesky::Auto: 3D from a size on, ConicKkt.cpp)
+  int factorisation_ = 0;  ///< linear_'s Cholesky: 2D or 3D multifrontal, or CHOLMOD's (ConicKkt.cpp, choose())
   std::unique_ptr<LinearSolver> linear_;
   ReducedMatrix K_;
   BlockProducts A_;  ///< products with pb.A, on the factorisations' threads

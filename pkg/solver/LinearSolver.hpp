@@ -62,8 +62,10 @@ std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering = Orderin
 /// Multifrontal supernodal Cholesky L L' on CHOLMOD's supernodal analysis (the same code as the LU, on the
 /// upper triangle of a symmetric positive definite matrix). Both take up to two threads (`threads` = 2): the
 /// two halves of the elimination tree below its top separators side by side, factorisation and solves.
+/// `zeroFraction`: the fraction of CHOLMOD's explicit zeros (cholmod_settings::amalgamate's zrelax) its
+/// amalgamated supernodes may hold (ConicKkt.cpp: a quarter for the 3D programs).
 std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering = Ordering::Auto, int threads = 1,
-                                                            bool reuseOrdering = false);
+                                                            bool reuseOrdering = false, double zeroFraction = 1.0);
 /// Dense Cholesky (Eigen LLT): the reference path for tests.
 std::unique_ptr<LinearSolver> makeDenseSolver();
 

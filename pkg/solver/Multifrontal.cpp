@@ -101,8 +101,9 @@ class Multifrontal final : public LinearSolver {
  public:
   /// symmetric: the Cholesky factorisation L L' of a symmetric positive definite matrix given by its upper
   /// triangle; else the unpivoted LU of a matrix given whole, whose pattern is symmetric.
-  Multifrontal(Ordering ordering, bool symmetric, int threads, bool reuseOrdering)
-      : ordering_(ordering), symmetric_(symmetric), threads_(threads), reuseOrdering_(reuseOrdering) {
+  Multifrontal(Ordering ordering, bool symmetric, int threads, bool reuseOrdering, double zeroFraction = 1.0)
+      : ordering_(ordering), symmetric_(symmetric), threads_(threads), reuseOrdering_(reuseOrdering),
+        zeroFraction_(zeroFraction) {
     cholmod_start(&common_);
   }
   ~Multifrontal() override { cholmod_finish(&common_); }
@@ -246,7 +247,8 @@ class Multifrontal final : public LinearSolver {
     }
     cholmod_sparse a = cholmod_settings::patternView(n_, colPtr.data(), rowIdx.data(), rowIdx.size(), 1);
     common_.supernodal = CHOLMOD_SUPERNODAL;
-    cholmod_settings::amalgamateFronts(common_);
+    cholmod_settings::amalgamate(common_);  // CholmodSolver's, with zeroFraction_ of its explicit zeros
+    for (double& z : common_.zrelax) z *= zeroFraction_;
     // The supervariables' graph analysed and expanded (a third of the nodes, a ninth of the entries in 2D),
     // unless an ordering is kept from the last pattern (reuseOrdering) or no columns merge: then the columns
     // themselves.
@@ -677,6 +679,7 @@ class Multifrontal final : public LinearSolver {
   bool symmetric_;
   int threads_;
   bool reuseOrdering_;
+  double zeroFraction_;  ///< of CHOLMOD's explicit zeros allowed in amalgamated supernodes (zrelax)
   cholmod_settings::OrderingMemory orderings_;
   bool parallel_ = false;                   // two threads (partition)
   std::vector<int> phase_;                  // per supernode: 0, 1 (a thread's subtrees) or 2 (the top)
@@ -713,8 +716,9 @@ std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering, int thre
   return std::make_unique<Multifrontal>(ordering, false, threads, reuseOrdering);
 }
 
-std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering, int threads, bool reuseOrdering) {
-  return std::make_unique<Multifrontal>(ordering, true, threads, reuseOrdering);
+std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering, int threads, bool reuseOrdering,
+                                                            double zeroFraction) {
+  return std::make_unique<Multifrontal>(ordering, true, threads, reuseOrdering, zeroFraction);
 }
 
 }  // namespace gcd
