@@ -29,7 +29,6 @@ inline void amalgamate(cholmod_common& c) {
   c.zrelax[2] = 0.1;
 }
 
-
 /// A CHOLMOD view of the pattern of an n x n matrix in packed compressed columns with sorted int row indices:
 /// stype 1 when it is the upper triangle of a symmetric matrix, -1 the lower one, 0 unsymmetric. CHOLMOD
 /// reads colPtr and rowIdx, which must outlive the view; the values are set by the caller where needed.
