@@ -58,12 +58,12 @@ std::unique_ptr<LinearSolver> makeKluSolver();
 /// the given ordering; a factorisation with a pivot below its floor is redone by KLU, as are the later ones
 /// of the same pattern. For unsymmetric matrices with a symmetric pattern and a strong diagonal.
 std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering = Ordering::Auto, int threads = 1,
-                                                    bool reuseOrdering = false);
+                                                    bool reuseOrdering = false, double zeroFraction = 1.0);
 /// Multifrontal supernodal Cholesky L L' on CHOLMOD's supernodal analysis (the same code as the LU, on the
 /// upper triangle of a symmetric positive definite matrix). Both take up to two threads (`threads` = 2): the
 /// two halves of the elimination tree below its top separators side by side, factorisation and solves.
-/// `zeroFraction`: the fraction of CHOLMOD's explicit zeros (cholmod_settings::amalgamate's zrelax) its
-/// amalgamated supernodes may hold (ConicKkt.cpp: a quarter for the 3D programs).
+/// For both, `zeroFraction`: the fraction of CHOLMOD's explicit zeros (cholmod_settings::amalgamate's zrelax)
+/// their amalgamated supernodes may hold (ConicKkt.cpp, LcpKkt.cpp: a quarter for the 3D programs).
 std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering = Ordering::Auto, int threads = 1,
                                                             bool reuseOrdering = false, double zeroFraction = 1.0);
 /// Dense Cholesky (Eigen LLT): the reference path for tests.

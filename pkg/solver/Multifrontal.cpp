@@ -712,8 +712,9 @@ class Multifrontal final : public LinearSolver {
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering, int threads, bool reuseOrdering) {
-  return std::make_unique<Multifrontal>(ordering, false, threads, reuseOrdering);
+std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering, int threads, bool reuseOrdering,
+                                                    double zeroFraction) {
+  return std::make_unique<Multifrontal>(ordering, false, threads, reuseOrdering, zeroFraction);
 }
 
 std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering, int threads, bool reuseOrdering,

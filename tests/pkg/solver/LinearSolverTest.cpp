@@ -325,21 +325,28 @@ Sparse packingMatrix(int side, const std::vector<std::pair<int, int>>& extra, co
   return fromDense(a, symmetric);
 }
 
-// The multifrontal Cholesky with a quarter of CHOLMOD's explicit zeros in its amalgamated supernodes (the 3D
-// programs', ConicKkt.cpp): the same matrix solved exactly, by a factor with fewer entries.
+// The multifrontal Cholesky and the supernodal LU with a quarter of CHOLMOD's explicit zeros in their
+// amalgamated supernodes (the 3D programs', ConicKkt.cpp and LcpKkt.cpp): the same matrix solved exactly, by a
+// factor with fewer entries.
 TEST(LinearSolver, FewerExplicitZerosStillSolveExactlyWithASmallerFactor) {
   const int side = 30;
   std::vector<int> label(side * side);
   std::iota(label.begin(), label.end(), 0);
   std::shuffle(label.begin(), label.end(), std::mt19937(13));
-  const Sparse m = packingMatrix(side, {{31, 93}, {400, 462}}, label, true);
-  auto columns = makeMultifrontalCholeskySolver(Ordering::Auto, 1, false, 1.0);
-  auto fewer = makeMultifrontalCholeskySolver(Ordering::Auto, 1, false, 0.25);
-  columns->analyse(m.pattern);
-  fewer->analyse(m.pattern);
-  expectSolves(*columns, m, 41);
-  expectSolves(*fewer, m, 41);
-  EXPECT_LT(fewer->factorNnz(), 0.95 * columns->factorNnz());
+  for (const bool symmetric : {true, false}) {
+    SCOPED_TRACE(symmetric ? "multifrontal Cholesky" : "supernodal LU");
+    const Sparse m = packingMatrix(side, {{31, 93}, {400, 462}}, label, symmetric);
+    const auto make = [&](double zeros) {
+      return symmetric ? makeMultifrontalCholeskySolver(Ordering::Auto, 1, false, zeros)
+                       : makeSupernodalLuSolver(Ordering::Auto, 1, false, zeros);
+    };
+    auto columns = make(1.0), fewer = make(0.25);
+    columns->analyse(m.pattern);
+    fewer->analyse(m.pattern);
+    expectSolves(*columns, m, 41);
+    expectSolves(*fewer, m, 41);
+    EXPECT_LT(fewer->factorNnz(), 0.95 * columns->factorNnz());
+  }
 }
 
 // SolverSettings::reuseOrdering: a pattern that gained a few couplings is analysed on the ordering kept from
