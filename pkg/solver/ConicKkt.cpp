@@ -18,21 +18,15 @@ constexpr double kCertificate = 1e-6;
 // 1.8 ms, 4,000 4.1 / 7.3 ms, 16,000 27 / 38 ms, 26,000 53 / 70 ms, 64,000 0.21 / 0.25 s, 100,000 0.46 /
 // 0.54 s: dense 2D fronts favour one dsyrk per panel. In 3D the fronts are large; the multifrontal
 // factorisation runs on two threads (below the top separators) where CHOLMOD stays on one, and with a quarter
-// of CHOLMOD's explicit zeros in its amalgamated supernodes (kFrontZeros3D: merged in supervariables, the
-// columns' thresholds let whole rows of zeros of each sphere in, 25-45 % more entries in the factor than
-// needed) a whole associated step took, multifrontal over CHOLMOD, the same iterations: gcd-bench's settled
+// of CHOLMOD's explicit zeros in its amalgamated supernodes (kFrontZeros3D, LinearSolver.hpp) a whole
+// associated step took, multifrontal over CHOLMOD, the same iterations: gcd-bench's settled
 // deposits of 1,000 spheres 0.60, 5,000 spheres (30,000 unknowns) 0.74, 20,000 spheres (120,000) 0.87 on one
 // thread and 0.73 on two, with 1.27 / 1.54 GB against 1.11 / 1.14 GB (the update matrices of large fronts,
 // which CHOLMOD's left-looking updates never form); a 2,907-sphere column step at dt-bar 0.04 0.94. (With the
 // columns' thresholds: 1,000 spheres 0.68 / 0.58, 2,907 1.12 / 0.86, 5,000 1.05 / 0.81, 20,000 1.31 / 1.03.)
 // So the multifrontal one for every program but the largest 3D ones, not measured, whose memory it would add
-// to most: CHOLMOD from kCholmodFrom unknowns on (25,000 spheres). The 2D programs keep the columns'
-// thresholds: a quarter of the zeros there made 26,000 discs 6 % faster (1,500 discs 2 %, nothing on two
-// threads), but the columns of the Coulomb studies, settled by these conic steps, then took other rounding
-// paths, on one of which a Coulomb step failed (the 11th of 100, seed 2: stalled at 7.5e-4 in every substep
-// and release) where the 50 validated runs (five packings, 25-400 steps, nu = 0 and 0.01) accept every step.
+// to most: CHOLMOD from kCholmodFrom unknowns on (25,000 spheres).
 constexpr int kCholmodFrom = 150000;
-constexpr double kFrontZeros3D = 0.25;
 
 enum class Cholesky { Multifrontal2D, Multifrontal3D, Cholmod };
 

@@ -11,10 +11,8 @@ namespace {
 // --lu, nu = 0, the same iterates with each), supernodal / KLU / UMFPACK: the 1,500-disc column's first step at
 // 25 steps 9.2 / 58 / - ms, its 5th and 8th steps (8.4 and 12 potential contacts per unknown) 57 / - / 126 and
 // 71 / - / 169 ms; gcd-bench's settled deposits (--dilation 0) 1,500 discs 2.1 / 5.5 ms, 10,000 discs 28 / - /
-// 105 ms, 3D 1,000 spheres 26 / - / 53 ms. The supernodal LU of a 3D program (with second-order cones) allows
-// a quarter of CHOLMOD's explicit zeros in its amalgamated supernodes, as the 3D Cholesky does (ConicKkt.cpp,
-// kFrontZeros3D); 2D programs keep the columns' thresholds (the Coulomb studies' validated paths).
-constexpr double kFrontZeros3D = 0.25;
+// 105 ms, 3D 1,000 spheres 26 / - / 53 ms. The supernodal LU of a 3D program (with second-order cones) takes
+// kFrontZeros3D of CHOLMOD's explicit zeros, as the 3D Cholesky does (LinearSolver.hpp).
 
 std::unique_ptr<LinearSolver> makeForceFormLu(const SolverSettings& settings, bool cones) {
   if (settings.dense) return makeDenseSolver();

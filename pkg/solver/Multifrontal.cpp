@@ -101,7 +101,7 @@ class Multifrontal final : public LinearSolver {
  public:
   /// symmetric: the Cholesky factorisation L L' of a symmetric positive definite matrix given by its upper
   /// triangle; else the unpivoted LU of a matrix given whole, whose pattern is symmetric.
-  Multifrontal(Ordering ordering, bool symmetric, int threads, bool reuseOrdering, double zeroFraction = 1.0)
+  Multifrontal(Ordering ordering, bool symmetric, int threads, bool reuseOrdering, double zeroFraction)
       : ordering_(ordering), symmetric_(symmetric), threads_(threads), reuseOrdering_(reuseOrdering),
         zeroFraction_(zeroFraction) {
     cholmod_start(&common_);
