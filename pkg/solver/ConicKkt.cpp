@@ -18,7 +18,7 @@ constexpr double kCertificate = 1e-6;
 // 1.8 ms, 4,000 4.1 / 7.3 ms, 16,000 27 / 38 ms, 26,000 53 / 70 ms, 64,000 0.21 / 0.25 s, 100,000 0.46 /
 // 0.54 s: dense 2D fronts favour one dsyrk per panel. In 3D the fronts are large; the multifrontal
 // factorisation runs on two threads (below the top separators) where CHOLMOD stays on one, and with a quarter
-// of CHOLMOD's explicit zeros in its amalgamated supernodes (kFrontZeros3D, LinearSolver.hpp) a whole
+// of CHOLMOD's explicit zeros in its amalgamated supernodes (kFrontZeros, LinearSolver.hpp) a whole
 // associated step took, multifrontal over CHOLMOD, the same iterations: gcd-bench's settled
 // deposits of 1,000 spheres 0.60, 5,000 spheres (30,000 unknowns) 0.74, 20,000 spheres (120,000) 0.87 on one
 // thread and 0.73 on two, with 1.27 / 1.54 GB against 1.11 / 1.14 GB (the update matrices of large fronts,
@@ -40,7 +40,7 @@ std::unique_ptr<LinearSolver> makeConicCholesky(const SolverSettings& settings, 
   if (settings.dense) return makeDenseSolver();
   if (kind == Cholesky::Cholmod) return makeCholmodSolver(settings.ordering, settings.reuseOrdering);
   return makeMultifrontalCholeskySolver(settings.ordering, factorisationThreads(settings.threads),
-                                        settings.reuseOrdering, kind == Cholesky::Multifrontal3D ? kFrontZeros3D : 1.0);
+                                        settings.reuseOrdering, kind == Cholesky::Multifrontal3D ? kFrontZeros : 1.0);
 }
 
 bool hasSecondOrderCones(const ConicProblem& problem) {

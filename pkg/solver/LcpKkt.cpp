@@ -11,10 +11,10 @@ namespace {
 // --lu, nu = 0, the same iterates with each), supernodal / KLU / UMFPACK: the 1,500-disc column's first step at
 // 25 steps 9.2 / 58 / - ms, its 5th and 8th steps (8.4 and 12 potential contacts per unknown) 57 / - / 126 and
 // 71 / - / 169 ms; gcd-bench's settled deposits (--dilation 0) 1,500 discs 2.1 / 5.5 ms, 10,000 discs 28 / - /
-// 105 ms, 3D 1,000 spheres 26 / - / 53 ms. The supernodal LU of a 3D program (with second-order cones) takes
-// kFrontZeros3D of CHOLMOD's explicit zeros, as the 3D Cholesky does (LinearSolver.hpp).
+// 105 ms, 3D 1,000 spheres 26 / - / 53 ms. The supernodal LU takes kFrontZeros of CHOLMOD's explicit zeros, as
+// the 3D Cholesky does (LinearSolver.hpp).
 
-std::unique_ptr<LinearSolver> makeForceFormLu(const SolverSettings& settings, bool cones) {
+std::unique_ptr<LinearSolver> makeForceFormLu(const SolverSettings& settings) {
   if (settings.dense) return makeDenseSolver();
   switch (settings.forceFormLu) {
     case ForceFormLu::Klu: return makeKluSolver();
@@ -22,20 +22,14 @@ std::unique_ptr<LinearSolver> makeForceFormLu(const SolverSettings& settings, bo
     case ForceFormLu::Supernodal: break;
   }
   return makeSupernodalLuSolver(settings.ordering, factorisationThreads(settings.threads), settings.reuseOrdering,
-                                cones ? kFrontZeros3D : 1.0);
+                                kFrontZeros);
 }
 
 }  // namespace
 
-LcpKkt::LcpKkt(const SolverSettings& settings) : settings_(settings), linear_(makeForceFormLu(settings, false)) {}
+LcpKkt::LcpKkt(const SolverSettings& settings) : settings_(settings), linear_(makeForceFormLu(settings)) {}
 
 void LcpKkt::bind(const LcpProblem& problem, Eigen::VectorXd& y, Eigen::VectorXd& sigma) {
-  const bool cones = problem.hasCones();
-  if (settings_.forceFormLu == ForceFormLu::Supernodal && !settings_.dense && cones != cones_) {
-    linear_ = makeForceFormLu(settings_, cones);
-    cones_ = cones;
-    K_ = ReducedMatrix();  // the new solver has no symbolic analysis yet
-  }
   pb_ = &problem;
   y_ = &y;
   sigma_ = &sigma;

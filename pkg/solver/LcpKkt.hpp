@@ -78,7 +78,6 @@ class LcpKkt final : public KktSystem {
 
   SolverSettings settings_;
   std::unique_ptr<LinearSolver> linear_;
-  bool cones_ = false;  ///< linear_ was made for a program with second-order cones (makeForceFormLu)
   ReducedMatrix K_;
   BlockProducts B_;  ///< products with pb's kinematic matrix B, on the factorisations' threads
   const LcpProblem* pb_ = nullptr;

@@ -63,18 +63,20 @@ std::unique_ptr<LinearSolver> makeSupernodalLuSolver(Ordering ordering = Orderin
 /// upper triangle of a symmetric positive definite matrix). Both take up to two threads (`threads` = 2): the
 /// two halves of the elimination tree below its top separators side by side, factorisation and solves.
 /// For both, `zeroFraction`: the fraction of CHOLMOD's explicit zeros (cholmod_settings::amalgamate's zrelax)
-/// their amalgamated supernodes may hold (kFrontZeros3D for the 3D programs, below).
+/// their amalgamated supernodes may hold (kFrontZeros for the 3D programs and the force forms, below).
 std::unique_ptr<LinearSolver> makeMultifrontalCholeskySolver(Ordering ordering = Ordering::Auto, int threads = 1,
                                                             bool reuseOrdering = false, double zeroFraction = 1.0);
-/// The `zeroFraction` of the multifrontal factorisations of 3D programs (with second-order cones: ConicKkt's
-/// Cholesky, LcpKkt's LU). Their analysis amalgamates the supervariables' graph, where the columns' zero
-/// thresholds let whole rows of zeros of each sphere in (25-45 % more entries in the factor than needed); with a
-/// quarter, 3D steps are 8-15 % faster (docs/formulation.md, "The numeric Cholesky factorisation"). 2D programs
-/// keep the columns' thresholds: a quarter there made 26,000 discs 6 % faster (1,500 discs 2 %), but the
-/// columns of the Coulomb studies, settled by conic steps, then took other rounding paths, on one of which a
-/// Coulomb step failed (the 11th of 100, seed 2: stalled at 7.5e-4 in every substep and release) where the 50
-/// validated runs (five packings, 25-400 steps, nu = 0 and 0.01) accept every step.
-constexpr double kFrontZeros3D = 0.25;
+/// The `zeroFraction` of the multifrontal factorisations of the 3D programs (with second-order cones: ConicKkt's
+/// Cholesky) and of every force form (LcpKkt's LU, 2D and 3D). Their analysis amalgamates the supervariables'
+/// graph, where the columns' zero thresholds let whole rows of zeros of each body in (25-45 % more entries in
+/// the factor than needed); with a quarter, 3D steps are 8-15 % faster (docs/formulation.md, "The numeric
+/// Cholesky factorisation"), and the 2D force form's factorisations 19 % (the exported solves of a Coulomb
+/// column, 154 at 100 steps: the same statuses and iterations, L + U 21 % smaller). The 2D conic programs keep
+/// the columns' thresholds: a quarter there made 26,000 discs 6 % faster (1,500 discs 2 %), but the columns of
+/// the Coulomb studies, settled by conic steps, then took other rounding paths, on one of which a Coulomb step
+/// failed (the 11th of 100, seed 2: stalled at 7.5e-4 in every substep and release); with the force form's LU
+/// alone on a quarter, the 50 validation runs (five packings, 25-400 steps, nu = 0 and 0.01) accept every step.
+constexpr double kFrontZeros = 0.25;
 /// Dense Cholesky (Eigen LLT): the reference path for tests.
 std::unique_ptr<LinearSolver> makeDenseSolver();
 

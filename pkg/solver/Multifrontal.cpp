@@ -94,7 +94,6 @@ class SerialBlas {
 };
 
 using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
-using MatrixMap = Eigen::Map<Matrix>;
 using ColumnBlock = Eigen::Map<const Matrix, 0, Eigen::OuterStride<>>;  // column-major, leading dimension given
 
 class Multifrontal final : public LinearSolver {
@@ -294,7 +293,7 @@ class Multifrontal final : public LinearSolver {
     parent_.assign(ns, -1);
     luStart_.assign(static_cast<size_t>(ns) + 1, 0);
     int maxRows = 1;
-    long maxFront = 1;  // the largest front the thread buffers hold: the LU's whole front, the Cholesky's update block
+    long maxFront = 1;  // the largest update block (a front's rows and columns below its pivots) the thread buffers hold
     for (int J = 0; J < ns; ++J) {
       const int nc = super_[J + 1] - super_[J], nr = pi_[J + 1] - pi_[J];
       for (int k = 0; k < nc; ++k)
@@ -304,8 +303,7 @@ class Multifrontal final : public LinearSolver {
       if (parent_[J] >= 0 && parent_[J] <= J) throw std::runtime_error("supernodes not in postorder");
       luStart_[J + 1] = luStart_[J] + static_cast<long>(nr) * nc + (symmetric_ ? 0L : static_cast<long>(nc) * (nr - nc));
       maxRows = std::max(maxRows, nr);
-      const long held = symmetric_ ? nr - nc : nr;
-      maxFront = std::max(maxFront, held * held);
+      maxFront = std::max(maxFront, static_cast<long>(nr - nc) * (nr - nc));
     }
     assignKeepingStorage(lu_, static_cast<size_t>(luStart_[ns]));
     maxRows_ = maxRows;
@@ -491,18 +489,22 @@ class Multifrontal final : public LinearSolver {
         int r = where[inverse[p.rowIdx[e]]], c = where[inverse[colOf[e]]];
         if (r < 0 || c < 0) throw std::runtime_error("an entry outside its supernode's front");
         if (symmetric_ && r < c) std::swap(r, c);  // the front's lower triangle
-        entryOffset_[q] = symmetric_ ? splitOffset(r, c, nr, nc) : r + c * nr;
+        entryOffset_[q] = splitOffset(r, c, nr, nc);
       }
       for (int i = pi_[J]; i < pi_[J + 1]; ++i) where[s_[i]] = -1;
     }
   }
 
-  // The Cholesky's front in two parts (factorNodes): its columns [F11; F21] in place in the factor's storage
-  // (offsets below nr nc, leading dimension nr) and the update block F22 in the thread's front buffer
-  // (offsets from nr nc on, leading dimension m = nr - nc). r >= c.
-  static int splitOffset(int r, int c, int nr, int nc) {
+  // A front in parts (factorNodes): its columns [F11; F21] in place in the factor's storage (offsets below
+  // nr nc, leading dimension nr); the LU's rows F12 in place too, where U12 goes (the next nc m offsets,
+  // leading dimension nc); and the update block F22 in the thread's front buffer (the offsets from there on,
+  // leading dimension m = nr - nc). The Cholesky's entries have r >= c (lower triangles).
+  int splitOffset(int r, int c, int nr, int nc) const {
+    const int m = nr - nc;
     if (c < nc) return r + c * nr;
-    return nr * nc + (r - nc) + (c - nc) * (nr - nc);
+    if (symmetric_) return nr * nc + (r - nc) + (c - nc) * m;
+    if (r < nc) return nr * nc + r + (c - nc) * nc;
+    return nr * nc + nc * m + (r - nc) + (c - nc) * m;
   }
 
   // A non-finite entry of K fails the factorisation where its front is assembled (factorNodes: each entry
@@ -525,30 +527,31 @@ class Multifrontal final : public LinearSolver {
     if (symmetric_) return choleskyNodes(nodes, values, front);
     for (int J : nodes) {
       const int nc = super_[J + 1] - super_[J], nr = pi_[J + 1] - pi_[J], m = nr - nc;
-      MatrixMap F(front, nr, nr);
-      double* f = front;
-      F.setZero();
-      if (!assemble(J, values, false, [f](long at) -> double& { return f[at]; },
-                    [f, nr](int c) { return FrontColumn{f + static_cast<long>(c) * nr, 0}; }))
-        return false;
-      if (!partialFactor(f, nr, nc)) return false;
-      if (m > 0) {
-        double* u = &updates_[updateAt_[J]];
-        const double* f22 = f + nc + static_cast<long>(nc) * nr;
-        for (int j = 0; j < m; ++j)
-          std::copy(f22 + static_cast<long>(j) * nr, f22 + static_cast<long>(j) * nr + m, u + static_cast<long>(j) * m);
-      }
-      double* out = &lu_[luStart_[J]];
-      MatrixMap(out, nr, nc) = F.leftCols(nc);
-      if (m > 0) MatrixMap(out + static_cast<long>(nr) * nc, nc, m) = F.topRightCorner(nc, m);
+      double* L = &lu_[luStart_[J]];  // [F11; F21] (nr x nc), then F12 (nc x m)
+      double* S = front;
+      const long split = static_cast<long>(nr) * nc + static_cast<long>(nc) * m;
+      std::fill(L, L + split, 0.0);
+      std::fill(S, S + static_cast<long>(m) * m, 0.0);
+      const auto entry = [L, S, split](long at) -> double& { return at < split ? L[at] : S[at - split]; };
+      const auto column = [L, S, nr, nc, m](int c) {
+        if (c < nc) return FrontColumn{L + static_cast<long>(c) * nr, 0, nullptr, nr};
+        return FrontColumn{L + static_cast<long>(nr) * nc + static_cast<long>(c - nc) * nc, 0,
+                           S + static_cast<long>(c - nc) * m, nc};
+      };
+      if (!assemble(J, values, false, entry, column)) return false;
+      if (!splitLu(L, nr, nc, S)) return false;
+      if (m > 0) std::copy(S, S + static_cast<long>(m) * m, &updates_[updateAt_[J]]);
     }
     return true;
   }
 
-  // A front's column c: its entry in the front's row r at at[r - firstRow] (r >= firstRow).
+  // A front's column c: its entry in the front's row r at at[r - firstRow] (firstRow <= r < splitRow), and
+  // from splitRow on at below[r - splitRow] (the LU's columns right of the pivots: F12 above, F22 below).
   struct FrontColumn {
     double* at;
     int firstRow;
+    double* below;
+    int splitRow;
   };
 
   // Adds supernode J's entries of K (entry(offset): the front's entry at a pattern offset, entries()) and its
@@ -571,7 +574,9 @@ class Multifrontal final : public LinearSolver {
       for (int jj = 0; jj < mC; ++jj) {
         const FrontColumn col = column(rel[jj]);
         const double* ucol = u + static_cast<long>(jj) * mC;
-        for (int ii = lower ? jj : 0; ii < mC; ++ii) col.at[rel[ii] - col.firstRow] += ucol[ii];
+        int ii = lower ? jj : 0;
+        for (; ii < mC && rel[ii] < col.splitRow; ++ii) col.at[rel[ii] - col.firstRow] += ucol[ii];
+        for (; ii < mC; ++ii) col.below[rel[ii] - col.splitRow] += ucol[ii];  // rel is ascending
       }
     }
     return true;
@@ -590,7 +595,8 @@ class Multifrontal final : public LinearSolver {
       const long split = static_cast<long>(nr) * nc;
       const auto entry = [L, S, split](long at) -> double& { return at < split ? L[at] : S[at - split]; };
       const auto column = [L, S, nr, nc, m](int c) {
-        return c < nc ? FrontColumn{L + static_cast<long>(c) * nr, 0} : FrontColumn{S + static_cast<long>(c - nc) * m, nc};
+        return c < nc ? FrontColumn{L + static_cast<long>(c) * nr, 0, nullptr, nr}
+                      : FrontColumn{S + static_cast<long>(c - nc) * m, nc, nullptr, nr};
       };
       if (!assemble(J, values, true, entry, column)) return false;
       if (!splitCholesky(L, nr, nc, S)) return false;
@@ -603,21 +609,35 @@ class Multifrontal final : public LinearSolver {
     return true;
   }
 
-  // The first nc pivots of the nr x nr front f (column-major), unpivoted, right-looking in panels of
-  // kPanel columns: each panel's diagonal block by loops, then BLAS for the panel's rows and columns below
-  // and to the right (L21 = F21 U11^{-1}, U12 = L11^{-1} F12) and the trailing update F22 - L21 U12, which
-  // for the last panel is the update matrix passed to the parent.
-  static bool partialFactor(double* f, int nr, int nc) {
+  // The largest magnitude of x[0 .. n): four independent maxima (the same value as one running maximum, in a
+  // quarter of the dependent steps; NaNs are skipped as by std::max(scale, NaN)).
+  static double largestMagnitude(const double* x, int n) {
+    double a[4] = {0.0, 0.0, 0.0, 0.0};
+    int i = 0;
+    for (; i + 4 <= n; i += 4)
+      for (int k = 0; k < 4; ++k) a[k] = std::max(a[k], std::abs(x[i + k]));
+    for (; i < n; ++i) a[0] = std::max(a[0], std::abs(x[i]));
+    return std::max(std::max(a[0], a[1]), std::max(a[2], a[3]));
+  }
+
+  // The first nc pivots of an nr x nr front held in parts (splitOffset): L = [F11; F21] (nr x nc, leading
+  // dimension nr), U = F12 (nc x m, leading dimension nc) and S = F22 (m x m, leading dimension m), column-major;
+  // unpivoted, right-looking in panels of kPanel columns: each panel's diagonal block by loops, then BLAS for
+  // the panel's rows and columns below and to the right (L21 = F21 U11^{-1}, U12 = L11^{-1} F12) and the
+  // trailing update F22 - L21 U12 in its parts (L's columns to the panel's right, U's rows below the panel,
+  // and S, which after the last panel is the update matrix passed to the parent). A pivot below kPivotFloor
+  // times its column's largest entry in the front fails it.
+  static bool splitLu(double* L, int nr, int nc, double* S) {
     const double one = 1.0, minusOne = -1.0;
+    const int m = nr - nc;
+    double* U = L + static_cast<long>(nr) * nc;
     for (int k0 = 0; k0 < nc; k0 += kPanel) {
       const int b = std::min(kPanel, nc - k0);
-      double* d = f + k0 + static_cast<long>(k0) * nr;  // the panel's diagonal block
+      double* d = L + k0 + static_cast<long>(k0) * nr;  // the panel's diagonal block
       for (int k = 0; k < b; ++k) {
         double* ck = d + static_cast<long>(k) * nr;
         const double pivot = ck[k];
-        double scale = 0.0;
-        const double* column = f + static_cast<long>(k0 + k) * nr;
-        for (int i = 0; i < nr; ++i) scale = std::max(scale, std::abs(column[i]));
+        const double scale = largestMagnitude(L + static_cast<long>(k0 + k) * nr, nr);
         if (!(std::abs(pivot) > kPivotFloor * scale)) return false;
         const double inverse = 1.0 / pivot;
         for (int i = k + 1; i < b; ++i) ck[i] *= inverse;
@@ -627,14 +647,18 @@ class Multifrontal final : public LinearSolver {
           for (int i = k + 1; i < b; ++i) cj[i] -= ck[i] * a;
         }
       }
-      const int rest = nr - k0 - b;
+      const int rest = nr - k0 - b, width = nc - k0 - b;  // rows below the panel, L's columns to its right
       if (rest == 0) continue;
-      double* below = d + b;                            // rows k0 + b .., the panel's columns
-      double* right = d + static_cast<long>(b) * nr;    // the panel's rows, columns k0 + b ..
-      double* trailing = right + b;
+      double* below = d + b;  // rows k0 + b .., the panel's columns
       dtrsm_("R", "U", "N", "N", &rest, &b, &one, d, &nr, below, &nr);
-      dtrsm_("L", "L", "N", "U", &b, &rest, &one, d, &nr, right, &nr);
-      dgemm_("N", "N", &rest, &rest, &b, &minusOne, below, &nr, right, &nr, &one, trailing, &nr);
+      double* right = d + static_cast<long>(b) * nr;  // the panel's rows, L's columns k0 + b .. nc
+      double* rightU = U + k0;                        // the panel's rows of U, columns nc ..
+      if (width > 0) dtrsm_("L", "L", "N", "U", &b, &width, &one, d, &nr, right, &nr);
+      if (m > 0) dtrsm_("L", "L", "N", "U", &b, &m, &one, d, &nr, rightU, &nc);
+      if (width > 0) dgemm_("N", "N", &rest, &width, &b, &minusOne, below, &nr, right, &nr, &one, right + b, &nr);
+      if (m > 0 && width > 0)
+        dgemm_("N", "N", &width, &m, &b, &minusOne, below, &nr, rightU, &nc, &one, rightU + b, &nc);
+      if (m > 0) dgemm_("N", "N", &m, &m, &b, &minusOne, below + width, &nr, rightU, &nc, &one, S, &m);
     }
     return true;
   }
