@@ -40,6 +40,8 @@ def lockstep(particles, steps, seed, configs, aspect=1.42, mu=0.5, tbar=4.0):
     O.dt = tbar * math.sqrt(column.height(O) / G) / steps
     ids = [b.id for b in O.bodies if b.dynamic]
     labels = ["lockstep%d" % k for k in range(len(configs))]
+    for label in labels:  # a new run: no session of an earlier run (its springs) goes on into this one
+        gcd.engine._sessions.pop(label, None)
     engines = [gcd.ContactDynamicsEngine(gravity=(0, -G, 0), label=label, **config)
                for label, config in zip(labels, configs)]
     totals = [dict(steps=0, iterations=0, seconds=0.0, solved=0, almost_solved=0, failed=0, split=0)

@@ -40,3 +40,15 @@ def test_the_first_engine_of_a_lockstep_follows_its_own_run_springs_included(O):
     assert totals[0]["iterations"] == iterations
     assert max(max(abs(a - b) for a, b in zip(p, q)) for p, q in zip(final, alone)) == 0.0
     assert totals[1]["iterations"] > 0 and totals[1]["seconds"] > 0.0
+
+
+def test_a_second_lockstep_in_the_same_process_starts_afresh(O):
+    # bench/lockstep.py measures several run lengths in one process with the same engine labels: each run must
+    # begin with new sessions, not continue the last run's (its springs hold the end of another run's scene).
+    configs = [{"dilation": 0.0}, {"dilation": -1.0}]
+    lockstep.lockstep(PARTICLES, STEPS + 2, SEED, configs)
+    totals, final = lockstep.lockstep(PARTICLES, STEPS, SEED, configs)
+    alone, iterations = plainRun(configs[0])
+    assert totals[0]["failed"] == 0
+    assert totals[0]["iterations"] == iterations
+    assert max(max(abs(a - b) for a, b in zip(p, q)) for p, q in zip(final, alone)) == 0.0
