@@ -6,6 +6,10 @@ set(GCD_PY_DIR ${CMAKE_BINARY_DIR}/py/gcd)
 Python3_add_library(gcd_python MODULE GcdModule.cpp EngineSettings.cpp YadeStepper.cpp)
 set_target_properties(gcd_python PROPERTIES OUTPUT_NAME _gcd LIBRARY_OUTPUT_DIRECTORY ${GCD_PY_DIR})
 target_link_libraries(gcd_python PRIVATE gcd_core Boost::python${Python3_VERSION_MAJOR}${Python3_VERSION_MINOR})
+# The module's calls bind to its own functions: the Eigen (and other template) instances it exports as weak
+# symbols would otherwise resolve, in a YADE process, to the copies in YADE's libraries loaded before it
+# (perf showed gcd's triangular solves running in libpkg_pfv.so), compiled in YADE's build.
+target_link_options(gcd_python PRIVATE -Wl,-Bsymbolic-functions)
 
 file(GLOB GCD_PY_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/py/gcd/*.py)
 set(GCD_PY_COPIES)
