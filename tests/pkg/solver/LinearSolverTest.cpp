@@ -326,8 +326,8 @@ Sparse packingMatrix(int side, const std::vector<std::pair<int, int>>& extra, co
 }
 
 // The multifrontal Cholesky and the supernodal LU with a quarter of CHOLMOD's explicit zeros in their
-// amalgamated supernodes (the 3D programs', ConicKkt.cpp and LcpKkt.cpp): the same matrix solved exactly, by a
-// factor with fewer entries.
+// amalgamated supernodes (kFrontZeros: the 3D programs' Cholesky, ConicKkt.cpp, and every force form's LU,
+// LcpKkt.cpp): the same matrix solved exactly, by a factor with fewer entries.
 TEST(LinearSolver, FewerExplicitZerosStillSolveExactlyWithASmallerFactor) {
   const int side = 30;
   std::vector<int> label(side * side);
